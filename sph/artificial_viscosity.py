@@ -26,10 +26,11 @@ BALSARA_EPSILON = 1.0e-4   # Balsara 1995: stops 0/0 in uniform flow
 
 @njit(cache=True, inline="always")
 def viscosity_pair(vdotx, r2, h_ij, c_ij, rho_ij, alpha, beta):
-    """Pi_ij (m^5 / (kg s^2)); zero for receding pairs. Returns (Pi_ij, mu_ij)."""
-    if vdotx >= 0.0:
-        return 0.0, 0.0
-    mu = h_ij * vdotx / (r2 + MU_EPSILON * h_ij * h_ij)
+    """Pi_ij (m^5 / (kg s^2)); zero for receding pairs. Returns (Pi_ij, mu_ij).
+
+    Written without a branch (mu = 0 for v_ij . x_ij >= 0), so the pair loops that call it
+    vectorise."""
+    mu = h_ij * min(vdotx, 0.0) / (r2 + MU_EPSILON * h_ij * h_ij)
     return (-alpha * c_ij * mu + beta * mu * mu) / rho_ij, mu
 
 

@@ -25,6 +25,8 @@ the same for 1, 2 and 3 dimensions.
 """
 from __future__ import annotations
 
+import math
+
 import numpy as np
 from numba import njit, prange
 
@@ -45,6 +47,11 @@ MAX_LEVELS = 24
 #: cell side as a fraction of the level's largest support: 1/2 lets each row of cells be
 #: trimmed to the sphere of reach, so fewer candidates are tested than with 27 big cells
 CELL_FRACTION = 0.5
+#: a level gets a dense key -> cell table when its grid has at most this many cells per
+#: occupied cell (a compact body: ~1-2; a debris cloud: far more, and it keeps the search)
+DENSE_SPAN_FACTOR = 8
+#: occupied cells handled by one parallel task (they share one scratch buffer of row runs)
+CELLS_PER_TASK = 16
 
 
 @njit(cache=True)
@@ -90,10 +97,24 @@ def build_cells(position, smoothing_length, dim):
             if position[i, d] < lo[d]:
                 lo[d] = position[i, d]
     level_hmax = np.zeros(n_levels)
+    level_hsum = np.zeros(n_levels)
+    level_count = np.zeros(n_levels)
     for i in range(n):
-        if smoothing_length[i] > level_hmax[level[i]]:
-            level_hmax[level[i]] = smoothing_length[i]
-    level_size = CELL_FRACTION * SUPPORT * level_hmax * 1.000001
+        lv = level[i]
+        if smoothing_length[i] > level_hmax[lv]:
+            level_hmax[lv] = smoothing_length[i]
+        level_hsum[lv] += smoothing_length[i]
+        level_count[lv] += 1.0
+    # Cells are sized by the level's mean h, not its largest: the search reaches
+    # reach_i + reach_max(level) whatever the cell size, so this is only a matter of cost,
+    # and a few large-h particles (a body's surface, where h is ~1.3-2x the interior's)
+    # would otherwise make every cell up to 8x larger in volume.
+    level_size = np.empty(n_levels)
+    for lv in range(n_levels):
+        h_cell = level_hsum[lv] / level_count[lv] if level_count[lv] > 0 else level_hmax[lv]
+        level_size[lv] = CELL_FRACTION * SUPPORT * h_cell * 1.000001
+        if not level_size[lv] > 0.0:
+            level_size[lv] = 1.0
     level_extent = np.ones((n_levels, 3), dtype=np.int64)
     coords = np.zeros((n, 3), dtype=np.int64)
     for i in range(n):
@@ -134,8 +155,33 @@ def build_cells(position, smoothing_length, dim):
     for lv in range(1, n_levels + 1):
         if level_cell_offset[lv] < level_cell_offset[lv - 1]:
             level_cell_offset[lv] = level_cell_offset[lv - 1]
+    # Dense lookup (key -> first occupied cell at or after it) for every level whose grid is
+    # not much larger than its particle count: a row of cells is then found with two array
+    # reads instead of two binary searches. Sparse levels (dispersed debris) keep the
+    # binary search, so memory stays O(N).
+    level_dense_offset = np.full(n_levels, -1, dtype=np.int64)
+    dense_total = 0
+    for lv in range(n_levels):
+        span = level_key_base[lv + 1] - level_key_base[lv]
+        occupied = level_cell_offset[lv + 1] - level_cell_offset[lv]
+        if occupied > 0 and span <= DENSE_SPAN_FACTOR * occupied + 4096:
+            level_dense_offset[lv] = dense_total
+            dense_total += span + 1
+    dense_first_cell = np.empty(dense_total, dtype=np.int64)
+    for lv in range(n_levels):
+        off = level_dense_offset[lv]
+        if off < 0:
+            continue
+        span = level_key_base[lv + 1] - level_key_base[lv]
+        base = level_key_base[lv]
+        c = level_cell_offset[lv]
+        c_end = level_cell_offset[lv + 1]
+        for k in range(span + 1):
+            while c < c_end and cell_key[c] < base + k:
+                c += 1
+            dense_first_cell[off + k] = c
     return (order, cell_key, cell_start, level_cell_offset, level_size, level_hmax,
-            level_extent, lo, level_key_base)
+            level_extent, lo, level_key_base, level_dense_offset, dense_first_cell)
 
 
 @njit(cache=True)
@@ -149,171 +195,266 @@ def _lower_bound(sorted_array, lo, hi, value):
     return lo
 
 
+@njit(cache=True, inline="always")
+def _first_cell_at_or_after(key, local_key, lv, c_begin, c_end, cell_key, level_dense_offset,
+                            dense_first_cell):
+    off = level_dense_offset[lv]
+    if off >= 0:
+        return dense_first_cell[off + local_key]
+    return _lower_bound(cell_key, c_begin, c_end, key)
+
+
 @njit(cache=True, parallel=True)
 def _fill_neighbours(position, smoothing_length, dim, order, cell_key, cell_start,
                      level_cell_offset, level_size, level_hmax, level_extent, lo,
-                     level_key_base, neighbours, neighbour_count):
-    """Loop over occupied cells in parallel; the particles of one cell share their
-    candidate rows (found once per cell from the cell's bounding box), and the candidates
-    are read from a copy of (x, y, z, h) in cell order, so the inner loop streams memory."""
+                     level_key_base, level_dense_offset, dense_first_cell, reach_factor,
+                     neighbours, neighbour_count):
+    """Loop over occupied cells in parallel (CELLS_PER_TASK cells a task); the particles of
+    one cell share their candidate rows (found once per cell from the cell's bounding box),
+    and the candidates are read from a copy of (x, y, z, reach) in cell order, so the inner
+    loop streams memory. A pair is listed when r_ij < reach_factor * (h_i + h_j) (the
+    support, times 1 + skin for lists that are reused over several steps)."""
     n = position.shape[0]
-    capacity = neighbours.shape[1]
+    # the last column is a spare slot: once a particle's list is full, the candidates still
+    # to be tested are written there, never over a neighbour (the caller then grows it)
+    last = neighbours.shape[1] - 1
     n_levels = level_size.shape[0]
     n_cells = cell_key.shape[0]
-    half_support = 0.5 * SUPPORT
+    half_support = reach_factor
     xyzh = np.empty((n, 4))
     for p in prange(n):
         j = order[p]
         xyzh[p, 0] = position[j, 0]
         xyzh[p, 1] = position[j, 1]
         xyzh[p, 2] = position[j, 2]
-        # pre-multiplied: the pair test is r^2 < (reach_i + reach_j)^2, reach = SUPPORT h / 2
+        # pre-multiplied: the pair test is r^2 < (reach_i + reach_j)^2
         xyzh[p, 3] = half_support * smoothing_length[j]
-    for c in prange(n_cells):
-        p_begin = cell_start[c]
-        p_end = cell_start[c + 1]
-        bmin = np.empty(3)
-        bmax = np.empty(3)
-        for d in range(3):
-            bmin[d] = xyzh[p_begin, d]
-            bmax[d] = xyzh[p_begin, d]
-        h_cell = 0.0
-        for p in range(p_begin, p_end):
-            for d in range(3):
-                if xyzh[p, d] < bmin[d]:
-                    bmin[d] = xyzh[p, d]
-                if xyzh[p, d] > bmax[d]:
-                    bmax[d] = xyzh[p, d]
-            if xyzh[p, 3] > h_cell:
-                h_cell = xyzh[p, 3]
-        h_cell /= half_support
-        # candidate runs of particles: (start, end) in cell order
+    n_tasks = (n_cells + CELLS_PER_TASK - 1) // CELLS_PER_TASK
+    for task in prange(n_tasks):
         max_runs = 64
         runs = np.empty((max_runs, 2), dtype=np.int64)
-        n_runs = 0
-        for lv in range(n_levels):
-            c_begin = level_cell_offset[lv]
-            c_end = level_cell_offset[lv + 1]
-            if c_begin == c_end:
-                continue
-            size = level_size[lv]
-            reach = half_support * (h_cell + level_hmax[lv])
-            ex = level_extent[lv, 0]
-            ey = level_extent[lv, 1]
-            ez = level_extent[lv, 2]
-            x0 = max(np.int64(np.floor((bmin[0] - reach - lo[0]) / size)), 0)
-            x1 = min(np.int64(np.floor((bmax[0] + reach - lo[0]) / size)), ex - 1)
-            if x0 > x1:
-                continue
-            y0 = 0
-            y1 = 0
-            z0 = 0
-            z1 = 0
-            if dim >= 2:
-                y0 = max(np.int64(np.floor((bmin[1] - reach - lo[1]) / size)), 0)
-                y1 = min(np.int64(np.floor((bmax[1] + reach - lo[1]) / size)), ey - 1)
-            if dim >= 3:
-                z0 = max(np.int64(np.floor((bmin[2] - reach - lo[2]) / size)), 0)
-                z1 = min(np.int64(np.floor((bmax[2] + reach - lo[2]) / size)), ez - 1)
-            base = level_key_base[lv]
-            reach2 = reach * reach
-            for iz in range(z0, z1 + 1):
-                # distance in z between the cell's box and this slab of cells
-                dz_gap = 0.0
+        for c in range(task * CELLS_PER_TASK, min((task + 1) * CELLS_PER_TASK, n_cells)):
+            p_begin = cell_start[c]
+            p_end = cell_start[c + 1]
+            bx0 = xyzh[p_begin, 0]
+            by0 = xyzh[p_begin, 1]
+            bz0 = xyzh[p_begin, 2]
+            bx1 = bx0
+            by1 = by0
+            bz1 = bz0
+            reach_cell = 0.0
+            for p in range(p_begin, p_end):
+                bx0 = min(bx0, xyzh[p, 0])
+                bx1 = max(bx1, xyzh[p, 0])
+                by0 = min(by0, xyzh[p, 1])
+                by1 = max(by1, xyzh[p, 1])
+                bz0 = min(bz0, xyzh[p, 2])
+                bz1 = max(bz1, xyzh[p, 2])
+                reach_cell = max(reach_cell, xyzh[p, 3])
+            # candidate runs of particles: (start, end) in cell order
+            n_runs = 0
+            for lv in range(n_levels):
+                c_begin = level_cell_offset[lv]
+                c_end = level_cell_offset[lv + 1]
+                if c_begin == c_end:
+                    continue
+                size = level_size[lv]
+                reach = reach_cell + half_support * level_hmax[lv]
+                ex = level_extent[lv, 0]
+                ey = level_extent[lv, 1]
+                ez = level_extent[lv, 2]
+                x0 = max(np.int64(np.floor((bx0 - reach - lo[0]) / size)), 0)
+                x1 = min(np.int64(np.floor((bx1 + reach - lo[0]) / size)), ex - 1)
+                if x0 > x1:
+                    continue
+                y0 = 0
+                y1 = 0
+                z0 = 0
+                z1 = 0
+                if dim >= 2:
+                    y0 = max(np.int64(np.floor((by0 - reach - lo[1]) / size)), 0)
+                    y1 = min(np.int64(np.floor((by1 + reach - lo[1]) / size)), ey - 1)
                 if dim >= 3:
-                    z_lo = lo[2] + iz * size
-                    z_hi = z_lo + size
-                    if z_lo > bmax[2]:
-                        dz_gap = z_lo - bmax[2]
-                    elif z_hi < bmin[2]:
-                        dz_gap = bmin[2] - z_hi
-                for iy in range(y0, y1 + 1):
-                    dy_gap = 0.0
-                    if dim >= 2:
-                        y_lo = lo[1] + iy * size
-                        y_hi = y_lo + size
-                        if y_lo > bmax[1]:
-                            dy_gap = y_lo - bmax[1]
-                        elif y_hi < bmin[1]:
-                            dy_gap = bmin[1] - y_hi
-                    rest = reach2 - dy_gap * dy_gap - dz_gap * dz_gap
-                    if rest < 0.0:
-                        continue
-                    half_chord = np.sqrt(rest)
-                    xa = max(np.int64(np.floor((bmin[0] - half_chord - lo[0]) / size)), x0)
-                    xb = min(np.int64(np.floor((bmax[0] + half_chord - lo[0]) / size)), x1)
-                    if xa > xb:
-                        continue
-                    row = base + (iz * ey + iy) * ex
-                    c_lo = _lower_bound(cell_key, c_begin, c_end, row + xa)
-                    c_hi = _lower_bound(cell_key, c_lo, c_end, row + xb + 1)
-                    if c_lo >= c_hi:
-                        continue
-                    if n_runs == max_runs:
-                        grown = np.empty((2 * max_runs, 2), dtype=np.int64)
-                        grown[:max_runs] = runs
-                        runs = grown
-                        max_runs *= 2
-                    runs[n_runs, 0] = cell_start[c_lo]
-                    runs[n_runs, 1] = cell_start[c_hi]
-                    n_runs += 1
-        for p in range(p_begin, p_end):
-            i = order[p]
-            xi = xyzh[p, 0]
-            yi = xyzh[p, 1]
-            zi = xyzh[p, 2]
-            reach_i = xyzh[p, 3]
-            count = 0
-            for r in range(n_runs):
-                for q in range(runs[r, 0], runs[r, 1]):
-                    dx = xi - xyzh[q, 0]
-                    dyy = yi - xyzh[q, 1]
-                    dzz = zi - xyzh[q, 2]
-                    r2 = dx * dx + dyy * dyy + dzz * dzz
-                    reach_ij = reach_i + xyzh[q, 3]
-                    if r2 < reach_ij * reach_ij and q != p:
-                        if count < capacity:
-                            neighbours[i, count] = order[q]
-                        count += 1
-            neighbour_count[i] = count
+                    z0 = max(np.int64(np.floor((bz0 - reach - lo[2]) / size)), 0)
+                    z1 = min(np.int64(np.floor((bz1 + reach - lo[2]) / size)), ez - 1)
+                base = level_key_base[lv]
+                reach2 = reach * reach
+                for iz in range(z0, z1 + 1):
+                    # distance in z between the cell's box and this slab of cells
+                    dz_gap = 0.0
+                    if dim >= 3:
+                        z_lo = lo[2] + iz * size
+                        z_hi = z_lo + size
+                        if z_lo > bz1:
+                            dz_gap = z_lo - bz1
+                        elif z_hi < bz0:
+                            dz_gap = bz0 - z_hi
+                    for iy in range(y0, y1 + 1):
+                        dy_gap = 0.0
+                        if dim >= 2:
+                            y_lo = lo[1] + iy * size
+                            y_hi = y_lo + size
+                            if y_lo > by1:
+                                dy_gap = y_lo - by1
+                            elif y_hi < by0:
+                                dy_gap = by0 - y_hi
+                        rest = reach2 - dy_gap * dy_gap - dz_gap * dz_gap
+                        if rest < 0.0:
+                            continue
+                        half_chord = np.sqrt(rest)
+                        xa = max(np.int64(np.floor((bx0 - half_chord - lo[0]) / size)), x0)
+                        xb = min(np.int64(np.floor((bx1 + half_chord - lo[0]) / size)), x1)
+                        if xa > xb:
+                            continue
+                        row = (iz * ey + iy) * ex
+                        c_lo = _first_cell_at_or_after(base + row + xa, row + xa, lv, c_begin,
+                                                       c_end, cell_key, level_dense_offset,
+                                                       dense_first_cell)
+                        c_hi = _first_cell_at_or_after(base + row + xb + 1, row + xb + 1, lv,
+                                                       c_lo, c_end, cell_key,
+                                                       level_dense_offset, dense_first_cell)
+                        if c_lo >= c_hi:
+                            continue
+                        if n_runs == max_runs:
+                            grown = np.empty((2 * max_runs, 2), dtype=np.int64)
+                            grown[:max_runs] = runs
+                            runs = grown
+                            max_runs *= 2
+                        # consecutive rows often touch: merge their runs
+                        if n_runs > 0 and runs[n_runs - 1, 1] == cell_start[c_lo]:
+                            runs[n_runs - 1, 1] = cell_start[c_hi]
+                        else:
+                            runs[n_runs, 0] = cell_start[c_lo]
+                            runs[n_runs, 1] = cell_start[c_hi]
+                            n_runs += 1
+            for p in range(p_begin, p_end):
+                i = order[p]
+                xi = xyzh[p, 0]
+                yi = xyzh[p, 1]
+                zi = xyzh[p, 2]
+                reach_i = xyzh[p, 3]
+                count = 0
+                for r in range(n_runs):
+                    for q in range(runs[r, 0], runs[r, 1]):
+                        dx = xi - xyzh[q, 0]
+                        dyy = yi - xyzh[q, 1]
+                        dzz = zi - xyzh[q, 2]
+                        r2 = dx * dx + dyy * dyy + dzz * dzz
+                        reach_ij = reach_i + xyzh[q, 3]
+                        # branch-free: write every candidate to the next free slot and
+                        # advance only for a neighbour (about half the candidates are,
+                        # at random, which a branch would mispredict)
+                        neighbours[i, min(count, last)] = order[q]
+                        count += (r2 < reach_ij * reach_ij) & (q != p)
+                neighbour_count[i] = count
+
+
+@njit(cache=True, parallel=True)
+def _list_still_valid(position, smoothing_length, position_at_build, reach_at_build,
+                      half_support):
+    """True while every particle satisfies ``SUPPORT/2 h_i + |x_i - x_i,build| <= reach_i``,
+    where reach_i = (1 + skin) SUPPORT/2 h_i,build was used to build the list.
+
+    Then every pair inside the support now, r_ij < SUPPORT/2 (h_i + h_j), was closer than
+    reach_i + reach_j at the build (triangle inequality), so it is in the list.
+    """
+    n = position.shape[0]
+    bad = 0
+    for i in prange(n):
+        dx = position[i, 0] - position_at_build[i, 0]
+        dy = position[i, 1] - position_at_build[i, 1]
+        dz = position[i, 2] - position_at_build[i, 2]
+        moved = math.sqrt(dx * dx + dy * dy + dz * dz)
+        if half_support * smoothing_length[i] + moved > reach_at_build[i]:
+            bad += 1
+    return bad == 0
 
 
 class NeighbourList:
-    """Fixed-capacity neighbour lists, rebuilt by :meth:`build` every step.
+    """Fixed-capacity neighbour lists with an optional skin (a Verlet list).
 
     ``neighbours[i, :neighbour_count[i]]`` are the indices of the particles j != i with
-    ``r_ij < 2 h_ij``.
+    ``r_ij < (1 + skin) SUPPORT h_ij`` at the last build: a superset of the pairs inside
+    the support, which the SPH loops filter by distance. :meth:`update` rebuilds only when
+    a particle has moved, or its h has grown, by more than the skin allows
+    (:func:`_list_still_valid`), so a list is reused over many steps of a slow flow; with
+    ``skin = 0`` it is rebuilt every step. Reordering the particles (spatial re-sorting)
+    or writing a checkpoint invalidates it (:meth:`invalidate`).
     """
 
-    def __init__(self, n: int, capacity: int = 64, max_neighbours: int = 4096):
+    def __init__(self, n: int, capacity: int = 64, max_neighbours: int = 4096,
+                 skin: float = 0.0):
+        if skin < 0.0:
+            raise ValueError(f"neighbour skin must be >= 0, got {skin}")
         self.capacity = int(capacity)
         self.max_neighbours = int(max_neighbours)
+        self.skin = float(skin)
         # int32 indices: half the memory traffic of every neighbour loop (N < 2^31)
-        self.neighbours = np.empty((n, self.capacity), dtype=np.int32)
+        self.neighbours = np.empty((n, self.capacity + 1), dtype=np.int32)
         self.neighbour_count = np.zeros(n, dtype=np.int64)
         self.order = np.arange(n)
+        self.builds = 0
+        self._valid = False
+        self._position_at_build = np.empty((0, 3))
+        self._reach_at_build = np.empty(0)
+
+    def invalidate(self) -> None:
+        """Force a rebuild at the next :meth:`update` (particle indices changed)."""
+        self._valid = False
+
+    def update(self, position: np.ndarray, smoothing_length: np.ndarray, dim: int) -> bool:
+        """Rebuild the lists if the skin no longer covers the motion; True if rebuilt."""
+        if (self._valid and self.skin > 0.0
+                and self._position_at_build.shape[0] == position.shape[0]
+                and _list_still_valid(position, smoothing_length, self._position_at_build,
+                                      self._reach_at_build, 0.5 * SUPPORT)):
+            return False
+        self.build(position, smoothing_length, dim)
+        return True
 
     def build(self, position: np.ndarray, smoothing_length: np.ndarray, dim: int) -> None:
         n = position.shape[0]
         if self.neighbours.shape[0] != n:
-            self.neighbours = np.empty((n, self.capacity), dtype=np.int32)
+            self.neighbours = np.empty((n, self.capacity + 1), dtype=np.int32)
             self.neighbour_count = np.zeros(n, dtype=np.int64)
         cells = build_cells(position, smoothing_length, dim)
         self.order = cells[0]
+        reach_factor = 0.5 * SUPPORT * (1.0 + self.skin)
         while True:
-            _fill_neighbours(position, smoothing_length, dim, *cells, self.neighbours,
-                             self.neighbour_count)
+            _fill_neighbours(position, smoothing_length, dim, *cells, reach_factor,
+                             self.neighbours, self.neighbour_count)
             most = int(self.neighbour_count.max()) if n else 0
             if most <= self.capacity:
-                return
+                break
             if most > self.max_neighbours:
                 worst = int(np.argmax(self.neighbour_count))
                 raise NeighbourOverflow(worst, most, self.max_neighbours)
             self.capacity = min(self.max_neighbours, int(most * 1.25) + 8)
-            self.neighbours = np.empty((n, self.capacity), dtype=np.int32)
+            self.neighbours = np.empty((n, self.capacity + 1), dtype=np.int32)
+        self.builds += 1
+        if self.skin > 0.0:
+            self._position_at_build = position.copy()
+            self._reach_at_build = reach_factor * smoothing_length
+            self._valid = True
+
+    def checkpoint_state(self) -> dict:
+        """What a restart needs to rebuild exactly the lists in use (a pure function of the
+        positions and smoothing lengths at the last build), so a resumed run sums the same
+        neighbours in the same order as the uninterrupted one, bit for bit."""
+        if not (self._valid and self.skin > 0.0):
+            return {}
+        return {"position_at_build": self._position_at_build,
+                "h_at_build": self._reach_at_build / (0.5 * SUPPORT * (1.0 + self.skin))}
+
+    def restore_state(self, state: dict, dim: int) -> None:
+        if "position_at_build" in state:
+            self.build(state["position_at_build"], state["h_at_build"], dim)
+        else:
+            self.invalidate()
 
     @property
     def n_pairs(self) -> int:
+        """Entries in the lists (with a skin: candidates, not only pairs in the support)."""
         return int(self.neighbour_count.sum())
 
 

@@ -97,7 +97,8 @@ def build_simulation(scene: dict, particles=None) -> Simulation:
         av_beta=av["beta"], balsara=av["balsara"], courant=t["courant"],
         accel_factor=t["acceleration_factor"], energy_factor=t["energy_factor"],
         dt_min=t.get("dt_min", 0.0), dt_max=t.get("dt_max", np.inf),
-        max_neighbours=smoothing.get("max_neighbours", 2048), scheme=scheme,
+        max_neighbours=smoothing.get("max_neighbours", 2048),
+        neighbour_skin=smoothing.get("neighbour_skin", 0.0), scheme=scheme,
         processes=processes)
     sim.scene = scene
     ic = scene["initial_conditions"]
@@ -115,6 +116,8 @@ def save_checkpoint(sim: Simulation, path: str, extra: dict) -> None:
     data = {f"particle/{k}": v for k, v in sim.particles.fields.items()}
     data.update({f"array/{k}": v for k, v in sim.arrays.items()})
     data["neighbour_order"] = sim.neighbours.order
+    for k, v in sim.neighbours.checkpoint_state().items():
+        data[f"neighbours/{k}"] = v
     for proc in sim.processes:
         if hasattr(proc, "checkpoint_state"):
             for k, v in proc.checkpoint_state(sim).items():
@@ -137,6 +140,8 @@ def load_checkpoint(sim: Simulation, path: str) -> dict:
                 sim.particles.fields[key[9:]] = f[key].copy()
             elif key.startswith("array/"):
                 sim.arrays[key[6:]] = f[key].copy()
+        sim.neighbours.restore_state({k[11:]: f[k].copy() for k in f.files
+                                      if k.startswith("neighbours/")}, sim.dim)
         sim.neighbours.order = f["neighbour_order"].copy()
         for proc in sim.processes:
             prefix = f"process/{type(proc).__name__}/"
@@ -356,7 +361,8 @@ def _run_scene(scene: dict, outdir: str, resume: bool) -> dict:
         "model_time_per_wall_s": sim.time / max(wall, 1e-12),
         "sph_seconds": sim.sph_seconds,
         "process_seconds": dict(sim.process_seconds),
-        "mean_neighbours": float(sim.neighbours.neighbour_count.mean()),
+        "mean_neighbours": float(sim.pair_count.mean()),
+        "neighbour_builds": int(sim.neighbours.builds),
         "expected_neighbours": sim.expected_neighbours,
         "time_step_limiters": dict(sim.limiter_counts),
         "dominant_limiter": (max(sim.limiter_counts, key=sim.limiter_counts.get)

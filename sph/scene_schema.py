@@ -39,6 +39,9 @@ SCENE_SCHEMA = {
                 "h_min": NON_NEGATIVE,
                 "h_max": POSITIVE,
                 "max_neighbours": {"type": "integer", "minimum": 8},
+                # Verlet skin as a fraction of h: lists are reused until a particle has moved
+                # (or its h grown) by more than this allows; 0 rebuilds every step
+                "neighbour_skin": {"type": "number", "minimum": 0.0, "maximum": 1.0},
             },
         },
         "density": {"enum": ["summation", "continuity"]},

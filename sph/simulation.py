@@ -55,7 +55,7 @@ class FluidScheme:
         hydro.fluid_density_pass(sim.kernel, sim.dim, sim.density_mode, p.position, p.velocity,
                                  p.mass, p.smoothing_length, p.density, nb.neighbours,
                                  nb.neighbour_count, sim.density_rate, sim.divergence,
-                                 sim.curl)
+                                 sim.curl, sim.pair_count)
 
     def force_pass(self, sim):
         p = sim.particles
@@ -74,7 +74,8 @@ class Simulation:
                  av_alpha: float = 1.0, av_beta: float = 2.0, balsara: bool = True,
                  courant: float = 0.3, accel_factor: float = 0.25, energy_factor: float = 0.3,
                  dt_min: float = 0.0, dt_max: float = np.inf, max_neighbours: int = 2048,
-                 resort_interval: int = 25, scheme=None, processes=()):
+                 neighbour_skin: float = 0.0, resort_interval: int = 25, scheme=None,
+                 processes=()):
         self.particles = particles
         self.materials = materials
         self.dim = int(dim)
@@ -111,8 +112,11 @@ class Simulation:
         self.divergence = self.register("divergence", np.zeros(n))
         self.curl = self.register("curl", np.zeros(n))
         self.signal_speed = self.register("signal_speed", np.zeros(n))
+        # pairs inside the support, per particle (the lists may hold skin candidates too)
+        self.pair_count = self.register("pair_count", np.zeros(n, dtype=np.int64))
         self._distention_dummy = np.ones(1)
-        self.neighbours = NeighbourList(n, capacity=64, max_neighbours=max_neighbours)
+        self.neighbours = NeighbourList(n, capacity=64, max_neighbours=max_neighbours,
+                                        skin=neighbour_skin)
         self.scheme.setup(self)
         for proc in self.processes:
             if hasattr(proc, "setup"):
@@ -142,6 +146,8 @@ class Simulation:
 
     def permute(self, order: np.ndarray) -> None:
         self.particles.permute(order)
+        # the lists hold particle indices: a reused list would now point at other particles
+        self.neighbours.invalidate()
         for name in list(self.arrays):
             self.arrays[name] = np.ascontiguousarray(self.arrays[name][order])
         self._refresh_aliases()
@@ -178,7 +184,7 @@ class Simulation:
         t0 = _time.perf_counter()
         p = self.particles
         self.update_smoothing_length()
-        self.neighbours.build(p.position, p.smoothing_length, self.dim)
+        self.neighbours.update(p.position, p.smoothing_length, self.dim)
         self.scheme.density_pass(self)
         self.update_eos()
         for proc in self.processes:
@@ -187,7 +193,7 @@ class Simulation:
         self.scheme.force_pass(self)
         t1 = _time.perf_counter()
         self.sph_seconds += t1 - t0
-        self.pair_interactions += self.neighbours.n_pairs
+        self.pair_interactions += int(self.pair_count.sum())
         for proc in self.processes:
             if hasattr(proc, "add_rates"):
                 s = _time.perf_counter()

@@ -42,115 +42,161 @@ from numba import njit, prange
 from . import hydro
 from .artificial_stress import artificial_stress_tensors
 from .artificial_viscosity import balsara_factor, viscosity_pair
-from .kernels import kernel_derivative, kernel_value
+from .kernels import (PAIR_LOOP_FASTMATH, SUPPORT, kernel_value,
+                      kernel_value_and_gradient_factor, per_kernel)
+from .numerics import bits_float, float_bits
 from .materials import RHO0, SHEAR_MODULUS, YIELD_NONE
 from .yield_strength import apply_yield_limit, damaged_pressure, shear_rate_invariant, yield_stress
 
 
-@njit(cache=True, parallel=True)
-def solid_density_pass(kernel, dim, density_mode, corrected, position, velocity, mass,
-                       smoothing_length, density, neighbours, neighbour_count,
-                       density_rate_out, velocity_gradient_out, divergence_out, curl_out):
-    n = position.shape[0]
-    for i in prange(n):
-        hi = smoothing_length[i]
-        rho_sum = mass[i] * kernel_value(kernel, dim, 0.0, hi)
-        drho = 0.0
-        grad = np.zeros((3, 3))
-        moment = np.zeros((3, 3))
-        for k in range(neighbour_count[i]):
-            j = neighbours[i, k]
-            dx0 = position[i, 0] - position[j, 0]
-            dx1 = position[i, 1] - position[j, 1]
-            dx2 = position[i, 2] - position[j, 2]
-            r = math.sqrt(dx0 * dx0 + dx1 * dx1 + dx2 * dx2)
-            h_ij = 0.5 * (hi + smoothing_length[j])
-            mj = mass[j]
+def _make_solid_density_pass(kernel):
+    def solid_density_pass(dim, density_mode, corrected, position, velocity, mass,
+                           smoothing_length, density, neighbours, neighbour_count,
+                           density_rate_out, velocity_gradient_out, divergence_out, curl_out,
+                           pair_count_out):
+        """Density (or its rate), the (corrected) velocity gradient, div v and |curl v|.
+
+        Candidates beyond the support (the skin of a reused list) are skipped;
+        ``pair_count_out[i]`` counts the pairs inside it. The 3x3 sums are kept in scalars
+        (no per-particle allocation inside the parallel loop).
+        """
+        n = position.shape[0]
+        support2 = SUPPORT * SUPPORT
+        for i in prange(n):
+            hi = smoothing_length[i]
+            xi = position[i, 0]
+            yi = position[i, 1]
+            zi = position[i, 2]
+            vxi = velocity[i, 0]
+            vyi = velocity[i, 1]
+            vzi = velocity[i, 2]
+            rho_sum = mass[i] * kernel_value(kernel, dim, 0.0, hi)
+            drho = 0.0
+            # velocity gradient sum_j V_j (v_j - v_i)^a g^b
+            l00 = l01 = l02 = l10 = l11 = l12 = l20 = l21 = l22 = 0.0
+            # moment matrix sum_j V_j (x_j - x_i)^a g^b
+            m00 = m01 = m02 = m10 = m11 = m12 = m20 = m21 = m22 = 0.0
+            pairs = 0
+            for k in range(neighbour_count[i]):
+                j = neighbours[i, k]
+                dx0 = xi - position[j, 0]
+                dx1 = yi - position[j, 1]
+                dx2 = zi - position[j, 2]
+                r2 = dx0 * dx0 + dx1 * dx1 + dx2 * dx2
+                h_ij = 0.5 * (hi + smoothing_length[j])
+                if r2 >= support2 * h_ij * h_ij:
+                    continue
+                pairs += 1
+                r = math.sqrt(r2)
+                w, f = kernel_value_and_gradient_factor(kernel, dim, r, 1.0 / h_ij)
+                mj = mass[j]
+                # accumulated in either mode: a branch on the mode here stops LLVM from
+                # vectorising the loop (measured 2.3x slower); so is the moment matrix below
+                rho_sum += mj * w
+                g0 = f * dx0
+                g1 = f * dx1
+                g2 = f * dx2
+                v0 = velocity[j, 0] - vxi
+                v1 = velocity[j, 1] - vyi
+                v2 = velocity[j, 2] - vzi
+                drho -= mj * (v0 * g0 + v1 * g1 + v2 * g2)
+                vol = mj / density[j]
+                a0 = vol * v0
+                a1 = vol * v1
+                a2 = vol * v2
+                l00 += a0 * g0
+                l01 += a0 * g1
+                l02 += a0 * g2
+                l10 += a1 * g0
+                l11 += a1 * g1
+                l12 += a1 * g2
+                l20 += a2 * g0
+                l21 += a2 * g1
+                l22 += a2 * g2
+                # x_j - x_i = -dx (used only with corrected gradients)
+                b0 = -vol * dx0
+                b1 = -vol * dx1
+                b2 = -vol * dx2
+                m00 += b0 * g0
+                m01 += b0 * g1
+                m02 += b0 * g2
+                m10 += b1 * g0
+                m11 += b1 * g1
+                m12 += b1 * g2
+                m20 += b2 * g0
+                m21 += b2 * g1
+                m22 += b2 * g2
             if density_mode == hydro.DENSITY_SUMMATION:
-                rho_sum += mj * kernel_value(kernel, dim, r, h_ij)
-            f = kernel_derivative(kernel, dim, r, h_ij) / r
-            g0 = f * dx0
-            g1 = f * dx1
-            g2 = f * dx2
-            v0 = velocity[j, 0] - velocity[i, 0]
-            v1 = velocity[j, 1] - velocity[i, 1]
-            v2 = velocity[j, 2] - velocity[i, 2]
-            drho -= mj * (v0 * g0 + v1 * g1 + v2 * g2)
-            vol = mj / density[j]
-            grad[0, 0] += vol * v0 * g0
-            grad[0, 1] += vol * v0 * g1
-            grad[0, 2] += vol * v0 * g2
-            grad[1, 0] += vol * v1 * g0
-            grad[1, 1] += vol * v1 * g1
-            grad[1, 2] += vol * v1 * g2
-            grad[2, 0] += vol * v2 * g0
-            grad[2, 1] += vol * v2 * g1
-            grad[2, 2] += vol * v2 * g2
+                density[i] = rho_sum
             if corrected:
-                # sum_j V_j (x_j - x_i) (x) grad W ; x_j - x_i = -dx
-                moment[0, 0] -= vol * dx0 * g0
-                moment[0, 1] -= vol * dx0 * g1
-                moment[0, 2] -= vol * dx0 * g2
-                moment[1, 0] -= vol * dx1 * g0
-                moment[1, 1] -= vol * dx1 * g1
-                moment[1, 2] -= vol * dx1 * g2
-                moment[2, 0] -= vol * dx2 * g0
-                moment[2, 1] -= vol * dx2 * g1
-                moment[2, 2] -= vol * dx2 * g2
-        if density_mode == hydro.DENSITY_SUMMATION:
-            density[i] = rho_sum
-        if corrected:
-            # invert the dim x dim block; fall back to no correction when ill-conditioned
-            inv = np.zeros((3, 3))
-            ok = True
-            if dim == 1:
-                if abs(moment[0, 0]) > 1e-3:
-                    inv[0, 0] = 1.0 / moment[0, 0]
+                # invert the dim x dim block; fall back to no correction when ill-conditioned
+                ok = True
+                i00 = i01 = i02 = i10 = i11 = i12 = i20 = i21 = i22 = 0.0
+                if dim == 1:
+                    if abs(m00) > 1e-3:
+                        i00 = 1.0 / m00
+                    else:
+                        ok = False
+                elif dim == 2:
+                    det = m00 * m11 - m01 * m10
+                    if det > 1e-3:
+                        i00 = m11 / det
+                        i11 = m00 / det
+                        i01 = -m01 / det
+                        i10 = -m10 / det
+                    else:
+                        ok = False
                 else:
-                    ok = False
-            elif dim == 2:
-                det = moment[0, 0] * moment[1, 1] - moment[0, 1] * moment[1, 0]
-                if det > 1e-3:
-                    inv[0, 0] = moment[1, 1] / det
-                    inv[1, 1] = moment[0, 0] / det
-                    inv[0, 1] = -moment[0, 1] / det
-                    inv[1, 0] = -moment[1, 0] / det
-                else:
-                    ok = False
-            else:
-                det = (moment[0, 0] * (moment[1, 1] * moment[2, 2] - moment[1, 2] * moment[2, 1])
-                       - moment[0, 1] * (moment[1, 0] * moment[2, 2] - moment[1, 2] * moment[2, 0])
-                       + moment[0, 2] * (moment[1, 0] * moment[2, 1] - moment[1, 1] * moment[2, 0]))
-                if det > 1e-3:
-                    inv[0, 0] = (moment[1, 1] * moment[2, 2] - moment[1, 2] * moment[2, 1]) / det
-                    inv[0, 1] = (moment[0, 2] * moment[2, 1] - moment[0, 1] * moment[2, 2]) / det
-                    inv[0, 2] = (moment[0, 1] * moment[1, 2] - moment[0, 2] * moment[1, 1]) / det
-                    inv[1, 0] = (moment[1, 2] * moment[2, 0] - moment[1, 0] * moment[2, 2]) / det
-                    inv[1, 1] = (moment[0, 0] * moment[2, 2] - moment[0, 2] * moment[2, 0]) / det
-                    inv[1, 2] = (moment[0, 2] * moment[1, 0] - moment[0, 0] * moment[1, 2]) / det
-                    inv[2, 0] = (moment[1, 0] * moment[2, 1] - moment[1, 1] * moment[2, 0]) / det
-                    inv[2, 1] = (moment[0, 1] * moment[2, 0] - moment[0, 0] * moment[2, 1]) / det
-                    inv[2, 2] = (moment[0, 0] * moment[1, 1] - moment[0, 1] * moment[1, 0]) / det
-                else:
-                    ok = False
-            if ok:
-                corrected_grad = np.zeros((3, 3))
-                for a in range(3):
-                    for b in range(3):
-                        total = 0.0
-                        for c in range(3):
-                            total += grad[a, c] * inv[c, b]
-                        corrected_grad[a, b] = total
-                grad = corrected_grad
-        for a in range(3):
-            for b in range(3):
-                velocity_gradient_out[i, a, b] = grad[a, b]
-        density_rate_out[i] = drho
-        divergence_out[i] = grad[0, 0] + grad[1, 1] + grad[2, 2]
-        c0 = grad[2, 1] - grad[1, 2]
-        c1 = grad[0, 2] - grad[2, 0]
-        c2 = grad[1, 0] - grad[0, 1]
-        curl_out[i] = math.sqrt(c0 * c0 + c1 * c1 + c2 * c2)
+                    det = (m00 * (m11 * m22 - m12 * m21) - m01 * (m10 * m22 - m12 * m20)
+                           + m02 * (m10 * m21 - m11 * m20))
+                    if det > 1e-3:
+                        i00 = (m11 * m22 - m12 * m21) / det
+                        i01 = (m02 * m21 - m01 * m22) / det
+                        i02 = (m01 * m12 - m02 * m11) / det
+                        i10 = (m12 * m20 - m10 * m22) / det
+                        i11 = (m00 * m22 - m02 * m20) / det
+                        i12 = (m02 * m10 - m00 * m12) / det
+                        i20 = (m10 * m21 - m11 * m20) / det
+                        i21 = (m01 * m20 - m00 * m21) / det
+                        i22 = (m00 * m11 - m01 * m10) / det
+                    else:
+                        ok = False
+                if ok:
+                    # L <- L M^-1
+                    c00 = l00 * i00 + l01 * i10 + l02 * i20
+                    c01 = l00 * i01 + l01 * i11 + l02 * i21
+                    c02 = l00 * i02 + l01 * i12 + l02 * i22
+                    c10 = l10 * i00 + l11 * i10 + l12 * i20
+                    c11 = l10 * i01 + l11 * i11 + l12 * i21
+                    c12 = l10 * i02 + l11 * i12 + l12 * i22
+                    c20 = l20 * i00 + l21 * i10 + l22 * i20
+                    c21 = l20 * i01 + l21 * i11 + l22 * i21
+                    c22 = l20 * i02 + l21 * i12 + l22 * i22
+                    l00, l01, l02 = c00, c01, c02
+                    l10, l11, l12 = c10, c11, c12
+                    l20, l21, l22 = c20, c21, c22
+            velocity_gradient_out[i, 0, 0] = l00
+            velocity_gradient_out[i, 0, 1] = l01
+            velocity_gradient_out[i, 0, 2] = l02
+            velocity_gradient_out[i, 1, 0] = l10
+            velocity_gradient_out[i, 1, 1] = l11
+            velocity_gradient_out[i, 1, 2] = l12
+            velocity_gradient_out[i, 2, 0] = l20
+            velocity_gradient_out[i, 2, 1] = l21
+            velocity_gradient_out[i, 2, 2] = l22
+            density_rate_out[i] = drho
+            divergence_out[i] = l00 + l11 + l22
+            c0 = l21 - l12
+            c1 = l02 - l20
+            c2 = l10 - l01
+            curl_out[i] = math.sqrt(c0 * c0 + c1 * c1 + c2 * c2)
+            pair_count_out[i] = pairs
+
+    return solid_density_pass
+
+
+solid_density_pass = per_kernel(_make_solid_density_pass, parallel=True,
+                                fastmath=PAIR_LOOP_FASTMATH)
 
 
 @njit(cache=True, parallel=True)
@@ -190,100 +236,128 @@ def solid_particle_update(params, material_id, yield_model, density, pressure, s
                 stress_rate_out[i, a, b] = 2.0 * shear * strain + rot
 
 
-@njit(cache=True, parallel=True)
-def solid_force_pass(kernel, dim, position, velocity, mass, smoothing_length, density,
-                     effective_pressure, deviatoric_stress, longitudinal_speed, divergence, curl,
-                     neighbours, neighbour_count, av_alpha, av_beta, use_balsara,
-                     use_artificial_stress, artificial_stress, artificial_stress_exponent,
-                     acceleration_out, energy_rate_out, signal_speed_out):
-    n = position.shape[0]
-    for i in prange(n):
-        hi = smoothing_length[i]
-        rho_i = density[i]
-        inv_rho2_i = 1.0 / (rho_i * rho_i)
-        s00 = (deviatoric_stress[i, 0, 0] - effective_pressure[i]) * inv_rho2_i
-        s11 = (deviatoric_stress[i, 1, 1] - effective_pressure[i]) * inv_rho2_i
-        s22 = (deviatoric_stress[i, 2, 2] - effective_pressure[i]) * inv_rho2_i
-        s01 = deviatoric_stress[i, 0, 1] * inv_rho2_i
-        s02 = deviatoric_stress[i, 0, 2] * inv_rho2_i
-        s12 = deviatoric_stress[i, 1, 2] * inv_rho2_i
-        ci = longitudinal_speed[i]
-        fi = balsara_factor(divergence[i], curl[i], ci, hi) if use_balsara else 1.0
-        spacing_i = (mass[i] / rho_i) ** (1.0 / dim)
-        ax = 0.0
-        ay = 0.0
-        az = 0.0
-        du = 0.0
-        vsig_max = ci
-        for k in range(neighbour_count[i]):
-            j = neighbours[i, k]
-            dx = position[i, 0] - position[j, 0]
-            dy = position[i, 1] - position[j, 1]
-            dz = position[i, 2] - position[j, 2]
-            r2 = dx * dx + dy * dy + dz * dz
-            r = math.sqrt(r2)
-            h_ij = 0.5 * (hi + smoothing_length[j])
-            f = kernel_derivative(kernel, dim, r, h_ij) / r
-            gx = f * dx
-            gy = f * dy
-            gz = f * dz
-            vx = velocity[i, 0] - velocity[j, 0]
-            vy = velocity[i, 1] - velocity[j, 1]
-            vz = velocity[i, 2] - velocity[j, 2]
-            vdotx = vx * dx + vy * dy + vz * dz
-            rho_j = density[j]
-            inv_rho2_j = 1.0 / (rho_j * rho_j)
-            cj = longitudinal_speed[j]
-            visc, mu = viscosity_pair(vdotx, r2, h_ij, 0.5 * (ci + cj), 0.5 * (rho_i + rho_j),
-                                      av_alpha, av_beta)
-            if visc != 0.0 and use_balsara:
-                fj = balsara_factor(divergence[j], curl[j], cj, smoothing_length[j])
-                visc *= 0.5 * (fi + fj)
-            pj = effective_pressure[j]
-            t00 = s00 + (deviatoric_stress[j, 0, 0] - pj) * inv_rho2_j - visc
-            t11 = s11 + (deviatoric_stress[j, 1, 1] - pj) * inv_rho2_j - visc
-            t22 = s22 + (deviatoric_stress[j, 2, 2] - pj) * inv_rho2_j - visc
-            t01 = s01 + deviatoric_stress[j, 0, 1] * inv_rho2_j
-            t02 = s02 + deviatoric_stress[j, 0, 2] * inv_rho2_j
-            t12 = s12 + deviatoric_stress[j, 1, 2] * inv_rho2_j
-            # energy: own stress (-sigma_i/rho_i^2 v_ij . dW) plus half the viscous work
-            own = (s00 * vx * gx + s11 * vy * gy + s22 * vz * gz
-                   + s01 * (vx * gy + vy * gx) + s02 * (vx * gz + vz * gx)
-                   + s12 * (vy * gz + vz * gy))
-            e_extra = 0.5 * visc * (vx * gx + vy * gy + vz * gz)
-            if use_artificial_stress:
-                spacing = 0.5 * (spacing_i + (mass[j] / rho_j) ** (1.0 / dim))
-                w_ratio = kernel_value(kernel, dim, r, h_ij) / kernel_value(kernel, dim, spacing, h_ij)
-                fn = w_ratio ** artificial_stress_exponent
-                r00 = (artificial_stress[i, 0, 0] + artificial_stress[j, 0, 0]) * fn
-                r11 = (artificial_stress[i, 1, 1] + artificial_stress[j, 1, 1]) * fn
-                r22 = (artificial_stress[i, 2, 2] + artificial_stress[j, 2, 2]) * fn
-                r01 = (artificial_stress[i, 0, 1] + artificial_stress[j, 0, 1]) * fn
-                r02 = (artificial_stress[i, 0, 2] + artificial_stress[j, 0, 2]) * fn
-                r12 = (artificial_stress[i, 1, 2] + artificial_stress[j, 1, 2]) * fn
-                t00 += r00
-                t11 += r11
-                t22 += r22
-                t01 += r01
-                t02 += r02
-                t12 += r12
-                e_extra -= 0.5 * (r00 * vx * gx + r11 * vy * gy + r22 * vz * gz
-                                  + r01 * (vx * gy + vy * gx) + r02 * (vx * gz + vz * gx)
-                                  + r12 * (vy * gz + vz * gy))
-            mj = mass[j]
-            ax += mj * (t00 * gx + t01 * gy + t02 * gz)
-            ay += mj * (t01 * gx + t11 * gy + t12 * gz)
-            az += mj * (t02 * gx + t12 * gy + t22 * gz)
-            du += mj * (-own + e_extra)
-            w = vdotx / r if vdotx < 0.0 else 0.0
-            vsig = ci + cj - 3.0 * w
-            if vsig > vsig_max:
-                vsig_max = vsig
-        acceleration_out[i, 0] = ax
-        acceleration_out[i, 1] = ay
-        acceleration_out[i, 2] = az
-        energy_rate_out[i] = du
-        signal_speed_out[i] = vsig_max
+def _make_solid_force_pass(kernel, use_artificial_stress):
+    def solid_force_pass(dim, position, velocity, mass, smoothing_length, density,
+                         effective_pressure, deviatoric_stress, longitudinal_speed, divergence,
+                         curl, neighbours, neighbour_count, av_alpha, av_beta, use_balsara,
+                         artificial_stress, artificial_stress_exponent,
+                         acceleration_out, energy_rate_out, signal_speed_out):
+        n = position.shape[0]
+        support2 = SUPPORT * SUPPORT
+        # per-particle factors every neighbour reads: sigma / rho^2 (6 components), the Balsara
+        # factor and the particle spacing, computed once instead of once per pair
+        sigma_over_rho2 = np.empty((n, 6))
+        balsara = np.ones(n)
+        spacing = np.empty(n)
+        for i in prange(n):
+            inv_rho2 = 1.0 / (density[i] * density[i])
+            p_eff = effective_pressure[i]
+            sigma_over_rho2[i, 0] = (deviatoric_stress[i, 0, 0] - p_eff) * inv_rho2
+            sigma_over_rho2[i, 1] = (deviatoric_stress[i, 1, 1] - p_eff) * inv_rho2
+            sigma_over_rho2[i, 2] = (deviatoric_stress[i, 2, 2] - p_eff) * inv_rho2
+            sigma_over_rho2[i, 3] = deviatoric_stress[i, 0, 1] * inv_rho2
+            sigma_over_rho2[i, 4] = deviatoric_stress[i, 0, 2] * inv_rho2
+            sigma_over_rho2[i, 5] = deviatoric_stress[i, 1, 2] * inv_rho2
+            if use_balsara:
+                balsara[i] = balsara_factor(divergence[i], curl[i], longitudinal_speed[i],
+                                            smoothing_length[i])
+            spacing[i] = (mass[i] / density[i]) ** (1.0 / dim) if use_artificial_stress else 0.0
+        for i in prange(n):
+            hi = smoothing_length[i]
+            rho_i = density[i]
+            s00 = sigma_over_rho2[i, 0]
+            s11 = sigma_over_rho2[i, 1]
+            s22 = sigma_over_rho2[i, 2]
+            s01 = sigma_over_rho2[i, 3]
+            s02 = sigma_over_rho2[i, 4]
+            s12 = sigma_over_rho2[i, 5]
+            ci = longitudinal_speed[i]
+            fi = balsara[i]
+            xi = position[i, 0]
+            yi = position[i, 1]
+            zi = position[i, 2]
+            vxi = velocity[i, 0]
+            vyi = velocity[i, 1]
+            vzi = velocity[i, 2]
+            ax = 0.0
+            ay = 0.0
+            az = 0.0
+            du = 0.0
+            vsig_max_bits = float_bits(ci)
+            for k in range(neighbour_count[i]):
+                j = neighbours[i, k]
+                dx = xi - position[j, 0]
+                dy = yi - position[j, 1]
+                dz = zi - position[j, 2]
+                r2 = dx * dx + dy * dy + dz * dz
+                h_ij = 0.5 * (hi + smoothing_length[j])
+                if r2 >= support2 * h_ij * h_ij:
+                    continue
+                r = math.sqrt(r2)
+                inv_h = 1.0 / h_ij
+                w, f = kernel_value_and_gradient_factor(kernel, dim, r, inv_h)
+                gx = f * dx
+                gy = f * dy
+                gz = f * dz
+                vx = vxi - velocity[j, 0]
+                vy = vyi - velocity[j, 1]
+                vz = vzi - velocity[j, 2]
+                vdotx = vx * dx + vy * dy + vz * dz
+                cj = longitudinal_speed[j]
+                # branch-free (zero for receding pairs), so that the loop vectorises
+                visc, mu = viscosity_pair(vdotx, r2, h_ij, 0.5 * (ci + cj),
+                                          0.5 * (rho_i + density[j]), av_alpha, av_beta)
+                visc *= 0.5 * (fi + balsara[j])
+                vsig = ci + cj - 3.0 * min(vdotx, 0.0) / max(r, 1e-300)
+                t00 = s00 + sigma_over_rho2[j, 0] - visc
+                t11 = s11 + sigma_over_rho2[j, 1] - visc
+                t22 = s22 + sigma_over_rho2[j, 2] - visc
+                t01 = s01 + sigma_over_rho2[j, 3]
+                t02 = s02 + sigma_over_rho2[j, 4]
+                t12 = s12 + sigma_over_rho2[j, 5]
+                # energy: own stress (-sigma_i/rho_i^2 v_ij . dW) plus half the viscous work
+                own = (s00 * vx * gx + s11 * vy * gy + s22 * vz * gz
+                       + s01 * (vx * gy + vy * gx) + s02 * (vx * gz + vz * gx)
+                       + s12 * (vy * gz + vz * gy))
+                e_extra = 0.5 * visc * (vx * gx + vy * gy + vz * gz)
+                if use_artificial_stress:
+                    spacing_ij = 0.5 * (spacing[i] + spacing[j])
+                    w_ratio = w / kernel_value(kernel, dim, spacing_ij, h_ij)
+                    fn = w_ratio ** artificial_stress_exponent
+                    r00 = (artificial_stress[i, 0, 0] + artificial_stress[j, 0, 0]) * fn
+                    r11 = (artificial_stress[i, 1, 1] + artificial_stress[j, 1, 1]) * fn
+                    r22 = (artificial_stress[i, 2, 2] + artificial_stress[j, 2, 2]) * fn
+                    r01 = (artificial_stress[i, 0, 1] + artificial_stress[j, 0, 1]) * fn
+                    r02 = (artificial_stress[i, 0, 2] + artificial_stress[j, 0, 2]) * fn
+                    r12 = (artificial_stress[i, 1, 2] + artificial_stress[j, 1, 2]) * fn
+                    t00 += r00
+                    t11 += r11
+                    t22 += r22
+                    t01 += r01
+                    t02 += r02
+                    t12 += r12
+                    e_extra -= 0.5 * (r00 * vx * gx + r11 * vy * gy + r22 * vz * gz
+                                      + r01 * (vx * gy + vy * gx) + r02 * (vx * gz + vz * gx)
+                                      + r12 * (vy * gz + vz * gy))
+                mj = mass[j]
+                ax += mj * (t00 * gx + t01 * gy + t02 * gz)
+                ay += mj * (t01 * gx + t11 * gy + t12 * gz)
+                az += mj * (t02 * gx + t12 * gy + t22 * gz)
+                du += mj * (-own + e_extra)
+                vsig_max_bits = max(vsig_max_bits, float_bits(vsig))
+            acceleration_out[i, 0] = ax
+            acceleration_out[i, 1] = ay
+            acceleration_out[i, 2] = az
+            energy_rate_out[i] = du
+            signal_speed_out[i] = bits_float(vsig_max_bits)
+
+    return solid_force_pass
+
+
+#: solid_force_pass(kernel, use_artificial_stress, dim, position, ...): one compiled loop per
+#: kernel and artificial-stress switch
+solid_force_pass = per_kernel(_make_solid_force_pass, n_flags=1, parallel=True,
+                              fastmath=PAIR_LOOP_FASTMATH)
 
 
 @njit(cache=True, parallel=True)
@@ -354,7 +428,7 @@ class SolidScheme:
         solid_density_pass(sim.kernel, sim.dim, sim.density_mode, self.corrected, p.position,
                            p.velocity, p.mass, p.smoothing_length, p.density, nb.neighbours,
                            nb.neighbour_count, sim.density_rate, sim.arrays["velocity_gradient"],
-                           sim.divergence, sim.curl)
+                           sim.divergence, sim.curl, sim.pair_count)
 
     def force_pass(self, sim):
         p = sim.particles
@@ -367,12 +441,12 @@ class SolidScheme:
         if self.use_artificial_stress:
             artificial_stress_tensors(p.deviatoric_stress, sim.arrays["effective_pressure"],
                                       p.density, self.epsilon, sim.arrays["artificial_stress"])
-        solid_force_pass(sim.kernel, sim.dim, p.position, p.velocity, p.mass, p.smoothing_length,
+        solid_force_pass(sim.kernel, self.use_artificial_stress, sim.dim, p.position,
+                         p.velocity, p.mass, p.smoothing_length,
                          p.density, sim.arrays["effective_pressure"], p.deviatoric_stress,
                          sim.arrays["longitudinal_speed"], sim.divergence, sim.curl,
                          nb.neighbours, nb.neighbour_count, sim.av_alpha, sim.av_beta,
-                         sim.balsara, self.use_artificial_stress,
-                         sim.arrays.get("artificial_stress", self._dummy_tensor),
+                         sim.balsara, sim.arrays.get("artificial_stress", self._dummy_tensor),
                          self.exponent, sim.acceleration, sim.energy_rate, sim.signal_speed)
 
     def constrain(self, sim):

@@ -128,3 +128,30 @@ def test_cli_scenes_and_inspect(run_scene_cached):
     out = subprocess.run([sys.executable, "-m", "sph.cli", "inspect", str(run_dir / "final.h5")],
                          capture_output=True, text=True, check=True).stdout
     assert "density" in out and "N = " in out
+
+
+def test_neighbour_skin_changes_nothing_but_round_off():
+    # a Verlet skin only changes which lists are reused; every sum runs over the same pairs
+    # inside the support, in another order. After 30 steps of a 3D blast wave the states
+    # agree to 1e-9 relative (round-off, amplified a little by the flow), the list was
+    # rebuilt fewer times, and the pair count is that of the pairs inside the support.
+    from sph.run import build_simulation
+    sims = []
+    for skin in (0.0, 0.2):
+        scene = load_scene("sedov", ["initial_conditions.parameters.n_per_side=12",
+                                     f"smoothing.neighbour_skin={skin}"])
+        sim = build_simulation(scene)
+        sim.initialise()
+        for _ in range(30):
+            sim.step()
+        sims.append(sim)
+    a, b = sims
+    assert b.neighbours.builds < a.neighbours.builds
+    assert b.pair_interactions == a.pair_interactions
+    # the spatial re-sort follows the last build, so compare particle by particle id
+    ia = np.argsort(a.particles.id)
+    ib = np.argsort(b.particles.id)
+    assert np.array_equal(a.pair_count[ia], b.pair_count[ib])
+    for name in ("position", "velocity", "density", "specific_internal_energy"):
+        x, y = a.particles.fields[name][ia], b.particles.fields[name][ib]
+        assert np.max(np.abs(x - y)) <= 1e-9 * np.max(np.abs(x)), name

@@ -4,7 +4,8 @@ import math
 import numpy as np
 import pytest
 
-from sph.kernels import CUBIC_SPLINE, WENDLAND_C2, kernel_derivatives, kernel_values
+from sph.kernels import (CUBIC_SPLINE, WENDLAND_C2, kernel_derivatives, kernel_fused_values,
+                         kernel_values)
 
 
 def _shell_measure(r, dim):
@@ -43,3 +44,23 @@ def test_compact_support_and_monotone(kernel):
     assert np.all(w[r >= 2.0] == 0.0)
     assert np.all(np.diff(w[r < 2.0]) <= 0.0)
     assert np.all(kernel_derivatives(kernel, 3, r, 1.0) <= 0.0)
+
+
+@pytest.mark.parametrize("kernel", [CUBIC_SPLINE, WENDLAND_C2])
+@pytest.mark.parametrize("dim", [1, 2, 3])
+def test_fused_hot_loop_forms_match_reference(kernel, dim):
+    # the force and density loops use W and F = (dW/dr)/r computed from 1/h; they must equal
+    # kernel_value and kernel_derivative / r to round-off (tolerance 1e-13 of the scale), be
+    # zero outside the support, and F must stay finite at r = 0 with the analytic limit
+    h = 0.83
+    r = np.linspace(1e-6, 2.5 * h, 1001)
+    w, f, f_alone = kernel_fused_values(kernel, dim, r, h)
+    w_ref = kernel_values(kernel, dim, r, h)
+    f_ref = kernel_derivatives(kernel, dim, r, h) / r
+    assert np.max(np.abs(w - w_ref)) < 1e-13 * np.max(np.abs(w_ref))
+    assert np.max(np.abs(f - f_ref)) < 1e-13 * np.max(np.abs(f_ref))
+    assert np.array_equal(f, f_alone)
+    assert np.all(w[r >= 2 * h] == 0.0) and np.all(f[r >= 2 * h] == 0.0)
+    _, f0, _ = kernel_fused_values(kernel, dim, np.zeros(1), h)
+    assert np.isfinite(f0[0]) and f0[0] < 0.0
+    assert f0[0] == pytest.approx(f_ref[0], rel=1e-4)

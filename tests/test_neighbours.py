@@ -59,3 +59,56 @@ def test_overflow_is_reported():
     nl = NeighbourList(50, capacity=4, max_neighbours=10)
     with pytest.raises(NeighbourOverflow, match="neighbour overflow: particle"):
         nl.build(pos, h, 3)
+
+
+def test_full_list_keeps_every_neighbour():
+    # every interior particle of a cubic lattice has the same count; with the capacity set to
+    # exactly that count the list is full, and the candidates tested after it must not
+    # overwrite a neighbour (they go to a spare slot)
+    g = np.arange(9) * 1.0
+    x, y, z = np.meshgrid(g, g, g, indexing="ij")
+    pos = np.stack([x.ravel(), y.ravel(), z.ravel()], axis=1)
+    h = np.full(pos.shape[0], 1.2)
+    counts = brute_force_neighbour_count(pos, h)
+    nl = NeighbourList(pos.shape[0], capacity=int(counts.max()))
+    nl.build(pos, h, 3)
+    assert nl.capacity == counts.max()          # no regrowth was needed
+    assert np.array_equal(nl.neighbour_count, counts)
+    for i in range(pos.shape[0]):
+        found = sorted(nl.neighbours[i, : nl.neighbour_count[i]].tolist())
+        d = np.linalg.norm(pos - pos[i], axis=1)
+        expected = np.nonzero((d < 0.5 * SUPPORT * (h + h[i])) & (np.arange(len(h)) != i))[0]
+        assert found == expected.tolist()
+
+
+def test_skin_list_is_reused_and_stays_a_superset():
+    # a Verlet list with skin s holds every pair inside the support as long as each particle
+    # moved less than s * SUPPORT/2 * h (minus its growth of h); after a larger move it is
+    # rebuilt. Checked against brute force at the displaced positions.
+    pos, h = _random_state(3, 1200, seed=11)
+    skin = 0.2
+    nl = NeighbourList(pos.shape[0], skin=skin)
+    assert nl.update(pos, h, 3) is True
+    rng = np.random.default_rng(5)
+    for step in range(5):
+        # random moves up to 45 % of the allowance, in a random direction
+        u = rng.standard_normal((pos.shape[0], 3))
+        u /= np.linalg.norm(u, axis=1)[:, None]
+        pos = pos + (0.09 * skin * 0.5 * SUPPORT * h * rng.random(pos.shape[0]))[:, None] * u
+        rebuilt = nl.update(pos, h, 3)
+        assert rebuilt is False, f"step {step}: rebuilt although inside the skin"
+        for i in range(0, pos.shape[0], 7):
+            listed = set(nl.neighbours[i, : nl.neighbour_count[i]].tolist())
+            d = np.linalg.norm(pos - pos[i], axis=1)
+            inside = np.nonzero((d < 0.5 * SUPPORT * (h + h[i])) & (np.arange(len(h)) != i))[0]
+            assert set(inside.tolist()) <= listed
+    # growing h beyond the skin, or a large move, forces a rebuild
+    assert nl.update(pos, h * (1 + 1.01 * skin), 3) is True
+    assert nl.update(pos, h * (1 + 1.01 * skin), 3) is False
+    pos[0, 0] += 2.0 * h[0]
+    assert nl.update(pos, h * (1 + 1.01 * skin), 3) is True
+
+
+def test_skin_must_be_non_negative():
+    with pytest.raises(ValueError, match="skin"):
+        NeighbourList(10, skin=-0.1)

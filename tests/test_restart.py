@@ -38,10 +38,14 @@ def _scene_run(out, sets):
     return run_scene(scene, out)
 
 
-@pytest.mark.parametrize("target_type", ["friction", "friction_crushing_cohesion"])
-def test_resume_is_bitwise(tmp_path, target_type):
+@pytest.mark.parametrize("target_type, skin", [("friction", 0.0),
+                                               ("friction_crushing_cohesion", 0.0),
+                                               ("friction", 0.15)])
+def test_resume_is_bitwise(tmp_path, target_type, skin):
+    # skin > 0: the neighbour lists are reused over steps; the checkpoint stores the state of
+    # their last build so the resumed run sums the same neighbours in the same order
     from sph.cli import main
-    sets = SETS + [f"impact.target_type={target_type}"]
+    sets = SETS + [f"impact.target_type={target_type}", f"smoothing.neighbour_skin={skin}"]
     full = str(tmp_path / "full")
     killed = str(tmp_path / "killed")
     a = _scene_run(full, sets + [f"stop.max_steps={N_STEPS}"])
