@@ -1,24 +1,26 @@
-"""Neighbour search: a sorted cell list, O(N), parallel, gather form.
+"""Neighbour search: a sorted cell list, O(N), parallel, gather form, optional Verlet skin.
 
 Particles are split into levels by smoothing length (level L holds h in [2^L, 2^(L+1))
 times the smallest h), and each level gets its own grid of cubic cells of side
-``SUPPORT * max(h in the level)``, so a few particles with large h (a hot blast centre,
-expanding ejecta) do not coarsen the grid of everybody else. Each occupied cell is
-identified by an integer key with x running fastest, and the particles are sorted by
-(level, key). For a particle in cell (ix, iy, iz) a row of cells (ix-k .. ix+k, iy', iz')
-is one contiguous run of keys, found with two binary searches in the sorted list of
-occupied cells; k = 1 within a particle's own level (9 rows in 3D, 3 in 2D, 1 in 1D) and
-grows only where a large-h particle searches a level of small cells. Only occupied cells
-are stored, so widely dispersed debris costs memory O(N), not O(volume).
+``CELL_FRACTION * SUPPORT * mean(h in the level)``, so a few particles with large h (a hot
+blast centre, expanding ejecta) do not coarsen the grid of everybody else. Each occupied
+cell is identified by an integer key with x running fastest, and the particles are sorted
+by (level, key). The particles of one cell share their candidates: for each row of cells
+(iy', iz') within reach of the cell's bounding box, trimmed in x to the sphere of reach,
+the row is one contiguous run of keys. On a compact level its ends are read from a dense
+key -> first-cell table; on a sparse level (dispersed debris) they are found by binary
+search in the sorted list of occupied cells, so memory stays O(N), not O(volume).
 
 Pairs interact when ``r_ij < SUPPORT * h_ij`` with the symmetric ``h_ij = (h_i + h_j)/2``
 (Hernquist & Katz 1989), so the neighbour relation is symmetric and the pairwise forces
-built on it conserve linear momentum to round-off.
+built on it conserve linear momentum to round-off. With a skin s the lists hold the pairs
+with ``r_ij < (1 + s) SUPPORT h_ij`` and are reused until a particle's displacement plus
+its growth of h exceeds its skin (:class:`NeighbourList`); the SPH loops filter by distance.
 
 Each particle's list is written by that particle's own parallel iteration only (gather).
-The list has a fixed capacity per particle; when a particle has more neighbours the caller
-grows the capacity and searches again, up to a hard limit that is reported as neighbour
-overflow.
+The list has a fixed capacity per particle (plus one spare slot the branch-free candidate
+test writes to once it is full); when a particle has more neighbours the caller grows the
+capacity and searches again, up to a hard limit that is reported as neighbour overflow.
 
 Positions are always stored with three components (unused ones are zero), so the loops are
 the same for 1, 2 and 3 dimensions.

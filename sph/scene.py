@@ -25,7 +25,7 @@ SCENE_DIR = "scenes"
 DEFAULTS = {
     "seed": 1,
     "kernel": "cubic_spline",
-    "smoothing": {"h_min": 0.0, "max_neighbours": 2048},
+    "smoothing": {"h_min": 0.0, "max_neighbours": 2048, "neighbour_skin": 0.1},
     "density": "summation",
     "artificial_viscosity": {"alpha": 1.0, "beta": 2.0, "balsara": True},
     "artificial_stress": {"enabled": False, "epsilon": 0.3, "exponent": 4.0},

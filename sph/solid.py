@@ -323,7 +323,12 @@ def _make_solid_force_pass(kernel, use_artificial_stress):
                 if use_artificial_stress:
                     spacing_ij = 0.5 * (spacing[i] + spacing[j])
                     w_ratio = w / kernel_value(kernel, dim, spacing_ij, h_ij)
-                    fn = w_ratio ** artificial_stress_exponent
+                    if artificial_stress_exponent == 4.0:
+                        # the usual n = 4 (Monaghan 2000): two products instead of pow()
+                        fn = w_ratio * w_ratio
+                        fn *= fn
+                    else:
+                        fn = w_ratio ** artificial_stress_exponent
                     r00 = (artificial_stress[i, 0, 0] + artificial_stress[j, 0, 0]) * fn
                     r11 = (artificial_stress[i, 1, 1] + artificial_stress[j, 1, 1]) * fn
                     r22 = (artificial_stress[i, 2, 2] + artificial_stress[j, 2, 2]) * fn

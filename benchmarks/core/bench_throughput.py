@@ -3,9 +3,14 @@
 A uniform 3D lattice of gas (or of basalt with strength on) with small random velocities,
 N = 1e4 and 1e5, on 1 and 2 threads. Each configuration runs in a fresh process (so the
 thread count is set before Numba starts); the kernels come from the on-disk cache and the
-first steps are discarded (warm-up), then whole steps are timed.
+first steps are discarded (warm-up), then whole steps are timed. Each configuration runs
+with the neighbour lists rebuilt every step (skin 0) and with the default Verlet skin 0.1;
+"pairs" are the pairs inside the support (skin candidates are not counted). The lattice is
+a free block, so its surface expands and the skin lists are rebuilt about every other step.
+The best of ``--repeats`` fresh processes is kept (the machine is shared).
 
     python benchmarks/core/bench_throughput.py [--sizes 10000 100000] [--threads 1 2]
+                                               [--skins 0 0.1] [--repeats 3]
 
 Writes benchmarks/core/throughput.json.
 """
@@ -29,10 +34,11 @@ from sph.scene import load_scene
 from sph.run import build_simulation
 from sph.particles import Particles
 
-n_side, physics, steps = int(sys.argv[1]), sys.argv[2], int(sys.argv[3])
+n_side, physics, steps, skin = int(sys.argv[1]), sys.argv[2], int(sys.argv[3]), float(sys.argv[4])
 if physics == "hydro":
     scene = load_scene("sedov", [f"initial_conditions.parameters.n_per_side={n_side}",
-                                 "initial_conditions.parameters.energy=1.0e-6"])
+                                 "initial_conditions.parameters.energy=1.0e-6",
+                                 f"smoothing.neighbour_skin={skin}"])
 else:
     scene = load_scene({
         "name": "solid_block", "dim": 3, "density": "continuity",
@@ -41,7 +47,7 @@ else:
         "initial_conditions": {"generator": "sedov", "parameters": {
             "n_per_side": n_side, "density": 2700.0, "energy": 1.0e-6,
             "ambient_pressure": 1.0}},
-        "stop": {"t_end": 1.0}})
+        "stop": {"t_end": 1.0}}, [f"smoothing.neighbour_skin={skin}"])
 sim = build_simulation(scene)
 rng = np.random.default_rng(0)
 sim.particles.velocity[:] = 1e-3 * rng.standard_normal(sim.particles.velocity.shape)
@@ -50,14 +56,17 @@ for _ in range(3):
     sim.step()
 pairs0 = sim.pair_interactions
 sph0 = sim.sph_seconds
+builds0 = sim.neighbours.builds
 t0 = time.perf_counter()
 for _ in range(steps):
     sim.step()
 wall = time.perf_counter() - t0
 pairs = sim.pair_interactions - pairs0
 print(json.dumps({"n": sim.particles.n, "physics": physics, "threads": numba.get_num_threads(),
-                  "steps": steps, "wall_s": wall,
-                  "mean_neighbours": float(sim.neighbours.neighbour_count.mean()),
+                  "neighbour_skin": skin, "steps": steps,
+                  "neighbour_builds": sim.neighbours.builds - builds0, "wall_s": wall,
+                  "mean_neighbours": float(sim.pair_count.mean()),
+                  "mean_list_length": float(sim.neighbours.neighbour_count.mean()),
                   "pair_interactions_per_s": pairs / wall,
                   "pair_interactions_per_s_sph_only": pairs / (sim.sph_seconds - sph0),
                   "particle_steps_per_s": sim.particles.n * steps / wall}))
@@ -82,19 +91,29 @@ def main():
     ap.add_argument("--sizes", type=int, nargs="+", default=[10_000, 100_000])
     ap.add_argument("--threads", type=int, nargs="+", default=[1, 2])
     ap.add_argument("--physics", nargs="+", default=["hydro", "solid"])
+    ap.add_argument("--skins", type=float, nargs="+", default=[0.0, 0.1])
+    ap.add_argument("--repeats", type=int, default=3,
+                    help="fresh processes per configuration; the best is kept (shared machine)")
     args = ap.parse_args()
     rows = []
     for physics in args.physics:
         for n in args.sizes:
             n_side = round(n ** (1 / 3))
-            steps = 20 if n <= 20_000 else 5
-            for threads in args.threads:
-                env = dict(os.environ, NUMBA_NUM_THREADS=str(threads))
-                out = subprocess.run([sys.executable, "-c", CHILD, str(n_side), physics, str(steps)],
-                                     capture_output=True, text=True, env=env, check=True)
-                row = json.loads(out.stdout.strip().splitlines()[-1])
-                rows.append(row)
-                print(json.dumps(row))
+            steps = 20 if n <= 20_000 else 10
+            for skin in args.skins:
+                for threads in args.threads:
+                    env = dict(os.environ, NUMBA_NUM_THREADS=str(threads))
+                    tries = []
+                    for _ in range(args.repeats):
+                        out = subprocess.run([sys.executable, "-c", CHILD, str(n_side), physics,
+                                              str(steps), str(skin)],
+                                             capture_output=True, text=True, env=env, check=True)
+                        tries.append(json.loads(out.stdout.strip().splitlines()[-1]))
+                    row = max(tries, key=lambda r: r["pair_interactions_per_s"])
+                    row["repeats"] = len(tries)
+                    row["load_average_1min"] = os.getloadavg()[0]
+                    rows.append(row)
+                    print(json.dumps(row))
     result = {"benchmark": "throughput", "machine": machine(),
               "date": time.strftime("%Y-%m-%d"), "rows": rows}
     with open(os.path.join(HERE, "throughput.json"), "w") as f:
