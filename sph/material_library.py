@@ -316,7 +316,13 @@ def _build_library() -> dict:
         "mu_s": (_MU_S_GLASS, _J15_CLIFF + ": mu_s = tan(20.9 deg)"),
         "mu_2": (_MU_2_GLASS, _J15_CLIFF + ": mu_2 = tan(32.76 deg)"),
         "I_0": (0.279, _J15_CLIFF + ": I_0 = 0.279"),
-        "grain_size": (0.0, _J15 + ", eq. 7: d is the particle size (0 = particle size)"),
+        "grain_size": (1.15e-3, (
+            "d of eq. 7 (" + _J15 + ": 'd is the particle size', i.e. the grain size, which the "
+            "paper scales up with the column, sec. 2.3.1): glass beads of the Lajeunesse et al. "
+            "(2005) experiments, d = 1.15 mm (check; Jop et al. 2006 calibrated mu(I) on 0.5 mm "
+            "beads). With this d, I ~ 1e-2 in the collapse and mu(I) ~ mu_s, as the paper "
+            "says; 0 would use the SPH smoothing length, which makes I and mu(I) "
+            "resolution-dependent")),
     }
     lib["glass_beads"] = _entry(_models("murnaghan", "pressure_dependent", "constant",
                                         "none", "none", glass_src), glass_params)
