@@ -73,6 +73,9 @@ def test_rubber_rings_fragment_without_artificial_stress(run_scene_cached):
 
 
 CLIFF_FAST = ["initial_conditions.parameters.n_height=10", "output.snapshots=false"]
+CLIFF_FAST_A2 = ["initial_conditions.parameters.aspect_ratio=2.0",
+                 "initial_conditions.parameters.n_height=20", "output.snapshots=false"]
+MU_OF_I = ["materials.beads.library=glass_beads_mu_of_I"]
 
 
 def _cliff_runout(out):
@@ -82,47 +85,67 @@ def _cliff_runout(out):
 
 
 def test_cliff_collapse_comes_to_rest_with_lajeunesse_runout(run_scene_cached):
-    """Run-out of a fully damaged column (a = 0.5, constant mu_d = tan 20.9 deg, no-slip
-    floor) against Lajeunesse et al. (2005): (L_inf - L_0)/L_0 = 1.8 a = 0.9.
+    """Run-out of a fully damaged column (constant mu_d = tan 20.9 deg, no-slip floor)
+    against Lajeunesse et al. (2005): (L_inf - L_0)/L_0 = 1.8 a, at a = 0.5 and a = 2.
 
-    At 10 particles across H_0 the measured run-out is 0.63 (-30 %); it rises with
-    resolution (0.74 at 20, 0.82 at 30 particles; see the slow test and benchmarks/core),
-    so this fast test holds the coarse agreement: within 35 %, and short of the law (the
-    coarse column is too viscous, not too mobile). The run must end because the flow came
-    to rest (kinetic energy below 1e-4 of its maximum), not at the time limit.
+    The coarse columns of this fast test (200 particles each, ~15 s together) run out
+    short: measured 0.663 against 0.9 (a = 0.5, 10 particles across H_0, -26 %) and 2.50
+    against 3.6 (a = 2, 20 particles, -31 %). The run-out rises with resolution to the law
+    (-1 % at 40 and 60 particles across H_0: the slow test and benchmarks/cliff/), because
+    what holds it back shrinks with dx: the no-slip floor stops a layer one particle thick,
+    and the artificial viscosity (~ alpha c h; without it 2.74 here at a = 2) acts on the
+    shear flow. So this test holds the coarse agreement: within 35 % (the measured 31 %
+    plus 1.5 particle spacings of the front at a = 2), and short of the law. Each run must end because the flow came to rest (kinetic energy
+    below 1e-4 of its maximum), not at the time limit.
     """
-    summary, out = run_scene_cached("cliff_collapse", CLIFF_FAST)
-    assert summary["termination"] == "at_rest"
-    runout = _cliff_runout(out)
-    assert 0.9 * 0.65 < runout < 0.9
+    for overrides, law in ((CLIFF_FAST, 0.9), (CLIFF_FAST_A2, 3.6)):
+        summary, out = run_scene_cached("cliff_collapse", overrides)
+        assert summary["termination"] == "at_rest"
+        runout = _cliff_runout(out)
+        assert 0.65 * law < runout < law
 
 
 def test_cliff_collapse_mu_of_I_close_to_constant_friction(run_scene_cached):
-    """Jutzi 2015 Fig. 1: mu(I) (Jop et al. 2006) and a constant mu_d = mu_s give similar
-    run-outs because the inertial number stays small. With the particle size as the grain
-    size (the coarse default) I is not small, so mu(I) > mu_s and the run-out is shorter:
-    measured 0.51 against 0.63 at 10 particles across H_0. Test: mu(I) runs out less, by at
-    most 25 %."""
+    """Jutzi 2015 Fig. 1: mu(I) (Jop et al. 2006: mu_s = tan 20.9 deg, mu_2 = tan 32.76 deg,
+    I_0 = 0.279) and a constant mu_d = mu_s give nearly the same run-out because the
+    inertial number stays small. With the glass beads' grain size (d = 1.15 mm, the
+    material default; median I of the flowing particles 0.01-0.05) mu(I) is mu_s + 0.02-0.04
+    and the run-out is 2-12 % shorter at every resolution measured (benchmarks/cliff/);
+    here (a = 0.5, 10 particles across H_0) 0.598 against 0.663, ratio 0.90. With d = the
+    SPH smoothing length (the former default) I was ~10 times larger and the ratio 0.81.
+    Test: mu(I) runs out no farther than constant friction and by at most 15 % less (the
+    measured 10 % plus a margin: the front moves in steps of one particle spacing, 8 % of
+    the run-out at this resolution)."""
     _, out_const = run_scene_cached("cliff_collapse", CLIFF_FAST)
-    _, out_mui = run_scene_cached("cliff_collapse", CLIFF_FAST + ["materials.beads.library=glass_beads_mu_of_I"])
+    _, out_mui = run_scene_cached("cliff_collapse", CLIFF_FAST + MU_OF_I)
     r_const, r_mui = _cliff_runout(out_const), _cliff_runout(out_mui)
-    assert 0.75 * r_const < r_mui <= r_const
+    assert 0.85 * r_const < r_mui <= r_const
 
 
 @pytest.mark.slow
-def test_cliff_collapse_resolved_runout(run_scene_cached):
-    """At 30 particles across H_0 (a = 0.5) the run-out is within 10 % of 1.8 a
-    (measured 0.82 against 0.9)."""
-    summary, out = run_scene_cached("cliff_collapse", ["initial_conditions.parameters.n_height=30",
-                                                       "output.snapshots=false"])
-    assert abs(_cliff_runout(out) / 0.9 - 1.0) < 0.10
+@pytest.mark.parametrize("aspect_ratio, n_height", [(0.5, 40), (2.0, 60)])
+def test_cliff_collapse_resolved_runout(run_scene_cached, aspect_ratio, n_height):
+    """The best agreement reached (benchmarks/cliff/README.md): at 40 particles across H_0
+    for a = 0.5 (3200 particles, ~4 min) and 60 for a = 2 (1800 particles, ~2 min) the
+    run-out is within 5 % of 1.8 a: measured 0.889 against 0.9 (-1.2 %) and 3.575 against
+    3.6 (-0.7 %). Tolerance 5 %: the measured error plus
+    the run-to-run scatter of the front (it advances in jumps of about one particle spacing,
+    1-2 % of the run-out; reruns differing only in output times differ by 1.5 %) and a
+    margin. The run-out is not converged: it still rises with resolution (+6 % from 30 to
+    40 particles at a = 0.5; at a = 2 it passes the law, +7 % at 80 particles), so this is
+    the agreement at these resolutions, not a converged value."""
+    summary, out = run_scene_cached("cliff_collapse", [
+        f"initial_conditions.parameters.aspect_ratio={aspect_ratio}",
+        f"initial_conditions.parameters.n_height={n_height}", "output.snapshots=false"])
+    assert summary["termination"] == "at_rest"
+    assert abs(_cliff_runout(out) / (1.8 * aspect_ratio) - 1.0) < 0.05
 
 
 def test_cliff_collapse_3d_channel_runs_to_rest(run_scene_cached):
     """The 3D column between free-slip side walls slumps and comes to rest; the walls keep
     every particle in the channel (a kinematic wall never lets one through). Run-out is not
-    validated in 3D at this resolution (measured 0.48 at 10 particles across H_0, 5 across
-    the width, against 0.63 in 2D); the test checks it is forward and below the law."""
+    validated in 3D at this resolution (measured 0.51 at 10 particles across H_0, 5
+    across the width, against 0.66 in 2D); the test checks it is forward and below the law."""
     summary, out = run_scene_cached("cliff_collapse_3d", CLIFF_FAST)
     assert summary["termination"] == "at_rest"
     p, attrs = read_snapshot(str(out / "final.h5"))

@@ -4,12 +4,12 @@
 * Sedov-Taylor 3D: relative error of the shock radius (density-peak estimator of
   tests/test_hydro_core.py) against R = 1.152 (E t^2 / rho)^(1/5).
 * Rubber rings: total energy drift and whether the rings separate intact.
-* Cliff collapse: run-out (L_inf - L_0)/L_0 against Lajeunesse et al. (2005), 1.8 a.
+(The cliff collapse's run-out is in benchmarks/cliff/bench_cliff.py.)
 
 Each row: resolution, particles, steps, wall time, error. Every run uses the on-disk
 kernel cache (compile time excluded; see bench_compile.py).
 
-    python benchmarks/core/bench_accuracy.py [--only sod sedov rings cliff]
+    python benchmarks/core/bench_accuracy.py [--only sod sedov rings]
 
 Writes benchmarks/core/accuracy.json.
 """
@@ -22,7 +22,6 @@ import sys
 import tempfile
 import time
 
-import numpy as np
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.join(HERE, "..", ".."))
@@ -86,29 +85,9 @@ def rings():
     return rows
 
 
-def cliff():
-    from sph.granular import runout
-    from sph.snapshot import read_snapshot
-    rows = []
-    for a in (0.5, 2.0):
-        for n in (10, 20, 30):
-            s, out = run("cliff_collapse", [f"initial_conditions.parameters.aspect_ratio={a}",
-                                            f"initial_conditions.parameters.n_height={n}",
-                                            "output.snapshots=false"])
-            p, attrs = read_snapshot(os.path.join(out, "final.h5"))
-            measured = runout(p, attrs)
-            law = 1.8 * a if a < 3 else 2.3 * a ** (2 / 3)
-            rows.append({"aspect_ratio": a, "n_height": n, "n_particles": s["n_particles"],
-                         "steps": s["steps"], "wall_time_s": s["wall_time_s"],
-                         "termination": s["termination"], "runout": measured,
-                         "runout_law": law, "relative_error": measured / law - 1.0})
-            print(rows[-1])
-    return rows
-
-
 def main():
     ap = argparse.ArgumentParser()
-    ap.add_argument("--only", nargs="+", default=["sod", "sedov", "rings", "cliff"])
+    ap.add_argument("--only", nargs="+", default=["sod", "sedov", "rings"])
     args = ap.parse_args()
     path = os.path.join(HERE, "accuracy.json")
     result = json.load(open(path)) if os.path.exists(path) else {}

@@ -7,6 +7,9 @@ strength: {enabled: true}
 artificial_viscosity: {alpha: 0.5, beta: 1.0, balsara: true}
 gravity: {external: [0.0, -9.81]}
 walls:
+  # floor: no-slip = a rough bed; a Coulomb floor (friction: coulomb, friction_coefficient:
+  # 0.3819 = mu_s) runs out farther and grows past the law with resolution
+  # (benchmarks/cliff/README.md)
   - {axis: 1, position: 0.0, side: lower, friction: no_slip}
   - {axis: 0, position: 0.0, side: lower, friction: free_slip}
 materials:
