@@ -320,9 +320,12 @@ def _build_library() -> dict:
             "d of eq. 7 (" + _J15 + ": 'd is the particle size', i.e. the grain size, which the "
             "paper scales up with the column, sec. 2.3.1): glass beads of the Lajeunesse et al. "
             "(2005) experiments, d = 1.15 mm (check; Jop et al. 2006 calibrated mu(I) on 0.5 mm "
-            "beads). With this d, I ~ 1e-2 in the collapse and mu(I) ~ mu_s, as the paper "
-            "says; 0 would use the SPH smoothing length, which makes I and mu(I) "
+            "beads). With this d, the median I of the flowing grains is 0.01-0.06 and mu(I) - "
+            "mu_s 0.01-0.045, as the paper says (I stays small); 0 would use the SPH smoothing length, which makes I and mu(I) "
             "resolution-dependent")),
+        "grain_density": (2500.0, (
+            "ASSUMED density of soda-lime glass beads (~2500 kg/m^3; check): rho_s of eq. 7 is "
+            "the grain density (Jop et al. 2006), not the bulk density rho0 of the packing")),
     }
     lib["glass_beads"] = _entry(_models("murnaghan", "pressure_dependent", "constant",
                                         "none", "none", glass_src), glass_params)
@@ -564,7 +567,7 @@ def _check_physical(rec: dict, name: str) -> None:
                    "limiting_strength_Y_M", "damaged_friction_mu_d", "melt_energy_u_melt",
                    "mu_s", "mu_2", "I_0", "grain_size", "weibull_k", "weibull_m", "P_e",
                    "P_t", "P_s", "crush_n1", "crush_n2", "porous_sound_speed",
-                   "vaporisation_energy"]
+                   "vaporisation_energy", "grain_density"]
     for key in nonnegative:
         if get(key) < 0.0:
             fail(key, ">= 0 (no negative moduli, energies, strengths or friction)")

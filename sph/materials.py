@@ -97,6 +97,7 @@ PARAMETERS = [
     ("porous_sound_speed", "m/s", "sound speed of the porous material in the elastic regime c_e"),
     ("density_floor_fraction", "1", "lower bound of density as a fraction of rho0 (0 = none)"),
     ("vaporisation_energy", "J/kg", "specific energy above which a particle counts as vapour"),
+    ("grain_density", "kg/m^3", "mu(I): grain density rho_s in the inertial number (eq. 7); 0 = alpha rho"),
 ]
 PARAMETER_NAMES = [p[0] for p in PARAMETERS]
 SLOT = {name: i for i, name in enumerate(PARAMETER_NAMES)}
@@ -127,6 +128,7 @@ MU_S = SLOT["mu_s"]
 MU_2 = SLOT["mu_2"]
 I_0 = SLOT["I_0"]
 GRAIN_SIZE = SLOT["grain_size"]
+GRAIN_DENSITY = SLOT["grain_density"]
 WEIBULL_K = SLOT["weibull_k"]
 WEIBULL_M = SLOT["weibull_m"]
 CRACK_SPEED_FRACTION = SLOT["crack_speed_fraction"]

@@ -74,6 +74,7 @@ from numba import njit
 
 from .materials import (
     FRICTION_MU_OF_I,
+    GRAIN_DENSITY,
     GRAIN_SIZE,
     I_0,
     MU_2,
@@ -184,12 +185,16 @@ def friction_coefficient(friction_law, params_row, pressure, strain_rate_invaria
     """Friction coefficient of damaged material: ``mu_d`` (eq. 9) or ``mu(I)`` (eqs. 7-8).
 
     For ``FRICTION_MU_OF_I`` the grain size d is the material's ``grain_size`` or, when that
-    is 0, ``particle_size`` (m) as in Jutzi (2015) ("d is the particle size").
+    is 0, ``particle_size`` (m) as in Jutzi (2015) ("d is the particle size"). rho_s is the
+    material's ``grain_density`` (the density of the grains, Jop et al. 2006) or, when that
+    is 0, the ``rho_s`` passed in (the matrix density alpha rho of the integrator).
     """
     if friction_law == FRICTION_MU_OF_I:
         d = params_row[GRAIN_SIZE]
         if d <= 0.0:
             d = particle_size
+        if params_row[GRAIN_DENSITY] > 0.0:
+            rho_s = params_row[GRAIN_DENSITY]
         inertial = inertial_number(strain_rate_invariant, d, pressure, rho_s)
         return friction_coefficient_mu_of_I(params_row[MU_S], params_row[MU_2],
                                             params_row[I_0], inertial)

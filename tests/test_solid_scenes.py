@@ -108,11 +108,12 @@ def test_cliff_collapse_comes_to_rest_with_lajeunesse_runout(run_scene_cached):
 def test_cliff_collapse_mu_of_I_close_to_constant_friction(run_scene_cached):
     """Jutzi 2015 Fig. 1: mu(I) (Jop et al. 2006: mu_s = tan 20.9 deg, mu_2 = tan 32.76 deg,
     I_0 = 0.279) and a constant mu_d = mu_s give nearly the same run-out because the
-    inertial number stays small. With the glass beads' grain size (d = 1.15 mm, the
-    material default; median I of the flowing particles 0.01-0.05) mu(I) is mu_s + 0.02-0.04
-    and the run-out is 2-12 % shorter at every resolution measured (benchmarks/cliff/);
-    here (a = 0.5, 10 particles across H_0) 0.598 against 0.663, ratio 0.90. With d = the
-    SPH smoothing length (the former default) I was ~10 times larger and the ratio 0.81.
+    inertial number stays small. With the glass beads' grain size and density (d = 1.15 mm,
+    rho_s = 2500 kg/m^3, the material defaults; median I of the flowing particles
+    0.014-0.058) mu(I) - mu_s is 0.01-0.045 (median) and the run-out is 4-15 % shorter at
+    every resolution measured (benchmarks/cliff/); here (a = 0.5, 10 particles across H_0)
+    0.596 against 0.663, ratio 0.90. With d = the SPH smoothing length (the former default)
+    I was ~10 times larger and the ratio 0.81.
     Test: mu(I) runs out no farther than constant friction and by at most 15 % less (the
     measured 10 % plus a margin: the front moves in steps of one particle spacing, 8 % of
     the run-out at this resolution)."""

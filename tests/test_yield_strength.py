@@ -109,6 +109,11 @@ def test_inertial_number_and_mu_of_I_in_yield():
     row[mat.GRAIN_SIZE] = 0.0
     got = ys.friction_coefficient(MUI, row, P, gd, rho_s, d)
     assert got == pytest.approx(mu, rel=REL)
+    # grain_density > 0 replaces the density passed in (the bulk density of a packing)
+    row = ROCK.copy()
+    row[mat.GRAIN_DENSITY] = rho_s
+    assert ys.friction_coefficient(MUI, row, P, gd, 1500.0, 0.0) == pytest.approx(mu, rel=REL)
+    assert ys.friction_coefficient(MUI, ROCK, P, gd, 1500.0, 0.0) < mu
     # no shear -> mu_s; constant law ignores the shear rate
     assert Y(P, 1.0, friction=MUI, gamma_dot=0.0) == pytest.approx(ROCK[mat.MU_S] * P, rel=REL)
     assert Y(P, 1.0, friction=CONST, gamma_dot=gd) == pytest.approx(0.55 * P, rel=REL)

@@ -1,9 +1,10 @@
 """Cliff-collapse run-out against Lajeunesse et al. (2005), (L_inf - L_0)/L_0 = 1.8 a.
 
-Error against wall time at a = 0.5 and a = 2, four resolutions each, on the default
-no-slip (rough) floor with constant mu_d = tan 20.9 deg; mu(I) (Jop et al. 2006, grain
-size 1.15 mm) at the same resolutions; and the Coulomb floor (mu_b = mu_s) that was tried
-and rejected (its run-out grows past the law with resolution, see README.md).
+Error against wall time at a = 0.5 and a = 2, four or five resolutions each, on the
+default no-slip (rough) floor with constant mu_d = tan 20.9 deg; mu(I) (Jop et al. 2006,
+grain size 1.15 mm, grain density 2500 kg/m^3) at the same resolutions; the Coulomb floor
+(mu_b = mu_s) that was tried and rejected (its run-out grows past the law with
+resolution, see README.md); and a = 2 without artificial viscosity.
 
     python benchmarks/cliff/bench_cliff.py [--only default mu_of_I coulomb no_viscosity]
 
