@@ -132,9 +132,9 @@ def test_cliff_collapse_resolved_runout(run_scene_cached, aspect_ratio, n_height
     3.6 (-0.7 %). Tolerance 5 %: the measured error plus
     the run-to-run scatter of the front (it advances in jumps of about one particle spacing,
     1-2 % of the run-out; reruns differing only in output times differ by 1.5 %) and a
-    margin. The run-out is not converged: it still rises with resolution (+6 % from 30 to
-    40 particles at a = 0.5; at a = 2 it passes the law, +7 % at 80 particles), so this is
-    the agreement at these resolutions, not a converged value."""
+    margin. The run-out is not converged: it still rises with resolution and passes the
+    law (+5 % at a = 0.5 with 50 particles, +7 % at a = 2 with 80), so this is the
+    agreement at these resolutions, not a converged value."""
     summary, out = run_scene_cached("cliff_collapse", [
         f"initial_conditions.parameters.aspect_ratio={aspect_ratio}",
         f"initial_conditions.parameters.n_height={n_height}", "output.snapshots=false"])

@@ -30,8 +30,8 @@ MU_OF_I = ["materials.beads.library=glass_beads_mu_of_I"]
 NO_AV = ["artificial_viscosity.alpha=0.0", "artificial_viscosity.beta=0.0"]
 COULOMB = ["walls.0.friction=coulomb", "walls.0.friction_coefficient=0.3819"]
 SERIES = {
-    "default": [(0.5, n, []) for n in (10, 20, 30, 40)] + [(2.0, n, []) for n in (20, 30, 40, 60, 80)],
-    "mu_of_I": [(0.5, n, MU_OF_I) for n in (10, 20, 30, 40)] + [(2.0, n, MU_OF_I) for n in (20, 30, 40, 60)],
+    "default": [(0.5, n, []) for n in (10, 20, 30, 40, 50)] + [(2.0, n, []) for n in (20, 30, 40, 60, 80)],
+    "mu_of_I": [(0.5, n, MU_OF_I) for n in (10, 20, 30, 40)] + [(2.0, n, MU_OF_I) for n in (20, 30, 40, 60, 80)],
     "coulomb": [(0.5, n, COULOMB) for n in (10, 20, 30)] + [(2.0, n, COULOMB) for n in (20, 30, 40)],
     "no_viscosity": [(2.0, n, NO_AV) for n in (20, 30, 40)],
 }
