@@ -1,9 +1,10 @@
 """Cliff-collapse run-out against Lajeunesse et al. (2005), (L_inf - L_0)/L_0 = 1.8 a.
 
-Error against wall time at a = 0.5 and a = 2, four resolutions each, on the default
-no-slip (rough) floor with constant mu_d = tan 20.9 deg; mu(I) (Jop et al. 2006, grain
-size 1.15 mm) at the same resolutions; and the Coulomb floor (mu_b = mu_s) that was tried
-and rejected (its run-out grows past the law with resolution, see README.md).
+Error against wall time at a = 0.5 and a = 2, four or five resolutions each, on the
+default no-slip (rough) floor with constant mu_d = tan 20.9 deg; mu(I) (Jop et al. 2006,
+grain size 1.15 mm, grain density 2500 kg/m^3) at the same resolutions; the Coulomb floor
+(mu_b = mu_s) that was tried and rejected (its run-out grows past the law with
+resolution, see README.md); and a = 2 without artificial viscosity.
 
     python benchmarks/cliff/bench_cliff.py [--only default mu_of_I coulomb no_viscosity]
 
@@ -29,8 +30,8 @@ MU_OF_I = ["materials.beads.library=glass_beads_mu_of_I"]
 NO_AV = ["artificial_viscosity.alpha=0.0", "artificial_viscosity.beta=0.0"]
 COULOMB = ["walls.0.friction=coulomb", "walls.0.friction_coefficient=0.3819"]
 SERIES = {
-    "default": [(0.5, n, []) for n in (10, 20, 30, 40)] + [(2.0, n, []) for n in (20, 30, 40, 60, 80)],
-    "mu_of_I": [(0.5, n, MU_OF_I) for n in (10, 20, 30, 40)] + [(2.0, n, MU_OF_I) for n in (20, 30, 40, 60)],
+    "default": [(0.5, n, []) for n in (10, 20, 30, 40, 50)] + [(2.0, n, []) for n in (20, 30, 40, 60, 80)],
+    "mu_of_I": [(0.5, n, MU_OF_I) for n in (10, 20, 30, 40)] + [(2.0, n, MU_OF_I) for n in (20, 30, 40, 60, 80)],
     "coulomb": [(0.5, n, COULOMB) for n in (10, 20, 30)] + [(2.0, n, COULOMB) for n in (20, 30, 40)],
     "no_viscosity": [(2.0, n, NO_AV) for n in (20, 30, 40)],
 }
