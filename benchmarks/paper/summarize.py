@@ -80,6 +80,7 @@ def main(argv=None):
            "machine": "shared 2-core Intel Xeon development machine, 1 Numba thread, "
                       "snakemake --cores 1, other agents' jobs running at the same time",
            "commands": ["bash benchmarks/paper/run_workflows.sh",
+                        "bash benchmarks/paper/run_n2000.sh",
                         "python benchmarks/paper/fig4.py --n 10000",
                         "python benchmarks/paper/summarize.py"],
            "paper": {"friction_over_hydro": [5.0, 10.0], "crushing_over_friction": [2.0, 3.0],
@@ -101,6 +102,29 @@ def main(argv=None):
                                                            by["friction_crushing"].get(R))})
         res["fig5"]["ratios"] = ratios
         res["fig5"]["fit"] = fig5.get("fit")
+    hi = load(HERE / "run/fig5_n2000/results/qstar.json")
+    if hi:
+        types = [t for t in TYPES if t in hi]
+        sec = {"config": "workflows/config/paper_lowres_n2000.yaml", "analysis": hi.get("analysis"),
+               "types": {t: [entry_summary(e) for e in hi.get(t, [])] for t in types}}
+        by = {t: {e["R_t"]: e for e in sec["types"][t]} for t in types}
+        sec["ratios"] = [{"R_t": R,
+                          "friction_over_hydro": ratio(by.get("friction", {}).get(R), by["hydro"].get(R)),
+                          "crushing_over_friction": ratio(by.get("friction_crushing", {}).get(R),
+                                                          by.get("friction", {}).get(R))}
+                         for R in sorted(by.get("hydro", {}))]
+        comp = []
+        if fig5:
+            lo = {t: {e["R_t"]: e for e in res["fig5"]["types"][t]} for t in TYPES}
+            for t in types:
+                for R, e in by[t].items():
+                    l = lo.get(t, {}).get(R)
+                    if l and l["Q_RD_star"] and e["Q_RD_star"]:
+                        comp.append({"target_type": t, "R_t": R, "Q_RD_star_n1000": l["Q_RD_star"],
+                                     "Q_RD_star_n2000": e["Q_RD_star"],
+                                     "log10_n2000_over_n1000": math.log10(e["Q_RD_star"] / l["Q_RD_star"])})
+        sec["resolution_change"] = comp
+        res["fig5_n2000"] = sec
     bas = load(HERE / "run/basalt/results/qstar.json")
     if bas:
         p = scaling_laws.BENZ_ASPHAUG_1999["basalt_3kms"]
@@ -143,6 +167,24 @@ def main(argv=None):
                 if v:
                     print(f"R_t={r['R_t']:.0f} {k}: {v['ratio']:.2f} (x/÷ 10^{v['err_dex']:.2f} = "
                           f"{v['interval'][0]:.2f}-{v['interval'][1]:.2f}); energy balance {g(v.get('ratio_energy_balance'), '{:.2f}')}")
+        print()
+    if hi:
+        print("n_target = 2000:")
+        for t, v in res["fig5_n2000"]["types"].items():
+            for e in v:
+                iv = e["Q_RD_star_interval"]
+                print(f"| {t} | {e['R_t']:.0f} | {g(e['Q_RD_star'])} | {('%.3g-%.3g' % tuple(iv)) if iv else '-'} | "
+                      f"{g(e['Q_RD_star_err_dex'], '{:.2f}')} | {e['flag']} | {g(e['Q_RD_star_energy_balance'])} | "
+                      f"{e['n_runs']} | {e['sph_wall_time_s_total']:.0f} |")
+        for r in res["fig5_n2000"]["ratios"]:
+            for k in ("friction_over_hydro", "crushing_over_friction"):
+                v = r[k]
+                if v:
+                    print(f"n2000 R_t={r['R_t']:.0f} {k}: {v['ratio']:.2f} ({v['interval'][0]:.2f}-{v['interval'][1]:.2f}); "
+                          f"energy balance {g(v.get('ratio_energy_balance'), '{:.2f}')}")
+        for c in res["fig5_n2000"]["resolution_change"]:
+            print(f"{c['target_type']} {c['R_t']:.0f}: {c['Q_RD_star_n1000']:.3g} -> {c['Q_RD_star_n2000']:.3g} "
+                  f"({c['log10_n2000_over_n1000']:+.2f} dex)")
         print()
     if bas:
         print("| R_t (m) | Q*_RD N-body | interval | err (dex) | Q*_D (Q conv.) | energy balance | B&A99 | ratio | flag |")
