@@ -1,9 +1,10 @@
 # Resolution check of paper_lowres.yaml (benchmarks/paper/README.md): targets 1-3 of Jutzi
-# (2015) sec. 3.2 at R_t = 10 km only, n_target = 2000 (1.26x finer spacing than 1000), the
+# (2015) sec. 3.2 at R_t = 10 km and 100 km, n_target = 2000 (1.26x finer spacing than 1000), the
 # same energy settings (5 first-pass energies over 2 dex + 2 refined). Target 4 is left out:
 # it coincides with target 3 at this size in paper_lowres.yaml.
 #
-#   3 types x 1 radius x (5 + 2) energies = 21 collisions.
+#   3 types x 2 radii x (5 + 2) energies = 42 collisions (minus energies merged at the
+#   v^2/8 cap).
 #
 #   snakemake -s workflows/Snakefile --configfile workflows/config/paper_lowres_n2000.yaml \
 #             --cores 1 --directory benchmarks/paper/run/fig5_n2000 --rerun-incomplete
@@ -13,7 +14,7 @@ impact:
   angle_deg: 45.0
 
 target_types: [hydro, friction, friction_crushing]
-radii: [10000.0]
+radii: [10000.0, 100000.0]
 resolutions: [2000]
 
 energies:
