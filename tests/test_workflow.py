@@ -68,6 +68,16 @@ def test_full_config_dry_run(tmp_path):
         assert f"runs/{name}/Rt100000/N500000/" in proc.stdout
 
 
+@pytest.mark.parametrize("name, first_pass", [("paper_lowres", 38), ("paper_lowres_n2000", 29),
+                                              ("paper_basalt_lowres", 15)])
+def test_paper_comparison_configs_dry_run(tmp_path, name, first_pass):
+    """The configs of benchmarks/paper/ validate and plan their first pass plus refinement."""
+    proc = snakemake(tmp_path, "-n", "--cores", "1", "--configfile",
+                     str(WORKFLOWS / "config" / f"{name}.yaml"))
+    counts = dict(re.findall(r"^(\w+)\s+(\d+)$", proc.stdout, flags=re.M))
+    assert counts["sph"] == str(first_pass) and "qstar_pass1" in counts
+
+
 def test_slurm_profile_dry_run(tmp_path):
     proc = snakemake(tmp_path, "-n", "--profile", str(WORKFLOWS / "profiles" / "slurm"),
                      "--configfile", str(WORKFLOWS / "config" / "full.yaml"))
