@@ -422,16 +422,19 @@ class NeighbourList:
         cells = build_cells(position, smoothing_length, dim)
         self.order = cells[0]
         reach_factor = 0.5 * SUPPORT * (1.0 + self.skin)
+        # the hard limit is on neighbours inside the support; a list with a skin may hold
+        # up to (1 + skin)^3 times as many candidates
+        limit = int(self.max_neighbours * (1.0 + self.skin) ** 3)
         while True:
             _fill_neighbours(position, smoothing_length, dim, *cells, reach_factor,
                              self.neighbours, self.neighbour_count)
             most = int(self.neighbour_count.max()) if n else 0
             if most <= self.capacity:
                 break
-            if most > self.max_neighbours:
+            if most > limit:
                 worst = int(np.argmax(self.neighbour_count))
-                raise NeighbourOverflow(worst, most, self.max_neighbours)
-            self.capacity = min(self.max_neighbours, int(most * 1.25) + 8)
+                raise NeighbourOverflow(worst, most, limit)
+            self.capacity = min(limit, int(most * 1.25) + 8)
             self.neighbours = np.empty((n, self.capacity + 1), dtype=np.int32)
         self.builds += 1
         if self.skin > 0.0:

@@ -186,6 +186,13 @@ class Simulation:
         self.update_smoothing_length()
         self.neighbours.update(p.position, p.smoothing_length, self.dim)
         self.scheme.density_pass(self)
+        if self.neighbours.skin > 0.0 and p.n:
+            # the list's own limit allows for the skin; the hard limit is on the pairs
+            # inside the support, counted by the density pass
+            most = int(self.pair_count.max())
+            if most > self.neighbours.max_neighbours:
+                raise NeighbourOverflow(int(np.argmax(self.pair_count)), most,
+                                        self.neighbours.max_neighbours)
         self.update_eos()
         for proc in self.processes:
             if hasattr(proc, "before_forces"):
