@@ -222,7 +222,6 @@ def _fill_neighbours(position, smoothing_length, dim, order, cell_key, cell_star
     last = neighbours.shape[1] - 1
     n_levels = level_size.shape[0]
     n_cells = cell_key.shape[0]
-    half_support = reach_factor
     xyzh = np.empty((n, 4))
     for p in prange(n):
         j = order[p]
@@ -230,7 +229,7 @@ def _fill_neighbours(position, smoothing_length, dim, order, cell_key, cell_star
         xyzh[p, 1] = position[j, 1]
         xyzh[p, 2] = position[j, 2]
         # pre-multiplied: the pair test is r^2 < (reach_i + reach_j)^2
-        xyzh[p, 3] = half_support * smoothing_length[j]
+        xyzh[p, 3] = reach_factor * smoothing_length[j]
     n_tasks = (n_cells + CELLS_PER_TASK - 1) // CELLS_PER_TASK
     for task in prange(n_tasks):
         max_runs = 64
@@ -261,7 +260,7 @@ def _fill_neighbours(position, smoothing_length, dim, order, cell_key, cell_star
                 if c_begin == c_end:
                     continue
                 size = level_size[lv]
-                reach = reach_cell + half_support * level_hmax[lv]
+                reach = reach_cell + reach_factor * level_hmax[lv]
                 ex = level_extent[lv, 0]
                 ey = level_extent[lv, 1]
                 ez = level_extent[lv, 2]
@@ -457,10 +456,6 @@ class NeighbourList:
         else:
             self.invalidate()
 
-    @property
-    def n_pairs(self) -> int:
-        """Entries in the lists (with a skin: candidates, not only pairs in the support)."""
-        return int(self.neighbour_count.sum())
 
 
 @njit(cache=True, parallel=True)
