@@ -457,7 +457,6 @@ class NeighbourList:
             self.invalidate()
 
 
-
 @njit(cache=True, parallel=True)
 def brute_force_neighbour_count(position, smoothing_length):
     """O(N^2) reference: number of j != i with r_ij < 2 h_ij (for tests)."""
