@@ -32,8 +32,8 @@ import math
 
 import numpy as np
 
-#: Newtonian constant of gravitation, m^3 kg^-1 s^-2 (CODATA 2018).
-G = 6.67430e-11
+#: Newtonian constant of gravitation, m^3 kg^-1 s^-2 (CODATA 2018, via scipy.constants).
+from handoff.constants import G_SI as G
 #: Reference density of the combined radius R_C1, kg/m^3 (LS2012 sec. 2; Jutzi 2015 sec. 1).
 RHO_1 = 1000.0
 #: LS2012 dimensionless disruption-energy constant for small bodies, c* = 1.9 +- 0.3.

@@ -6,7 +6,7 @@ and self-gravity. See the README for the scene format and the snapshot schema.
 """
 __version__ = "0.1.0"
 
-from .numba_cache import configure as _configure_numba_cache
+from sph.numba_cache import configure as _configure_numba_cache
 
 #: the folder of this source version's compiled kernels (see :mod:`sph.numba_cache`)
 NUMBA_CACHE_FOLDER = _configure_numba_cache()

@@ -19,15 +19,16 @@ import yaml
 
 
 def _cmd_scenes(args) -> int:
-    from .scene import scene_descriptions
+    from sph.scene import scene_descriptions
     for name, text in scene_descriptions().items():
         print(f"{name:28s} {text}")
     return 0
 
 
 def _cmd_run(args) -> int:
-    from .run import run_scene
-    from .scene import SceneError, load_scene, scene_to_yaml
+    from sph.run import run_scene
+    from sph.errors import SceneError
+    from sph.scene import load_scene, scene_to_yaml
     try:
         if args.resume:
             outdir = args.resume
@@ -58,7 +59,7 @@ def _cmd_run(args) -> int:
 
 
 def _cmd_inspect(args) -> int:
-    from .snapshot import read_snapshot
+    from sph.io.snapshot import read_snapshot
     import h5py
     particles, attrs = read_snapshot(args.file)
     print(f"{args.file}: t = {attrs.get('time', 0):.6g} s, dim = {attrs['dim']}, "
@@ -82,7 +83,7 @@ def _cmd_inspect(args) -> int:
 
 
 def _cmd_plot(args) -> int:
-    from .plotting import plot_cross_section
+    from sph.io.plotting import plot_cross_section
     path = plot_cross_section(args.file, args.field, args.output, slab=args.slab)
     print(path)
     return 0

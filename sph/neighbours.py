@@ -33,7 +33,15 @@ import math
 import numpy as np
 from numba import njit, prange
 
-from .kernels import SUPPORT
+from sph.kernels import SUPPORT
+
+
+#: Default Verlet skin, a fraction of h (scene key ``smoothing.neighbour_skin``): lists are
+#: reused while no particle has moved or grown by more than this; 0.1 was the fastest of the
+#: skins measured in benchmarks/core (the lists grow as (1 + skin)^dim).
+DEFAULT_NEIGHBOUR_SKIN = 0.1
+#: Default hard limit on the pairs inside a particle's support (``smoothing.max_neighbours``).
+DEFAULT_MAX_NEIGHBOURS = 2048
 
 
 class NeighbourOverflow(RuntimeError):
@@ -481,8 +489,8 @@ class NeighbourList:
     invalidates the lists (:meth:`invalidate`).
     """
 
-    def __init__(self, n: int, capacity: int = 64, max_neighbours: int = 4096,
-                 skin: float = 0.0):
+    def __init__(self, n: int, capacity: int = 64, max_neighbours: int = DEFAULT_MAX_NEIGHBOURS,
+                 skin: float = 0.0):   # a bare list has no skin; scenes get DEFAULT_NEIGHBOUR_SKIN
         if skin < 0.0:
             raise ValueError(f"neighbour skin must be >= 0, got {skin}")
         self.capacity = int(capacity)

@@ -22,14 +22,14 @@ import time as _time
 
 import numpy as np
 
-from . import __version__
-from .diagnostics import ConservationLog, NumericalInstability
-from .kernels import DEFAULT_ETA, KERNELS, expected_neighbours
-from .hydro import DENSITY_MODES
-from .neighbours import NeighbourOverflow
-from .scene import build_materials, scene_to_yaml
-from .simulation import Simulation
-from .snapshot import read_snapshot, write_snapshot
+from sph import __version__
+from sph.diagnostics import ConservationLog, NumericalInstability
+from sph.kernels import DEFAULT_ETA, KERNELS, expected_neighbours
+from sph.scheme.fluid import DENSITY_MODES
+from sph.neighbours import NeighbourOverflow
+from sph.scene import build_materials, scene_to_yaml
+from sph.simulation import Simulation
+from sph.io.snapshot import read_snapshot, write_snapshot
 
 log = logging.getLogger("sph")
 
@@ -39,16 +39,16 @@ def make_initial_particles(scene: dict, materials):
     if isinstance(ic, str):
         particles, attrs = read_snapshot(ic)
         if int(attrs["dim"]) != scene["dim"]:
-            from .scene import SceneError
+            from sph.errors import SceneError
             raise SceneError(f"scene key initial_conditions: {ic} has dim = {attrs['dim']}, "
                              f"the scene has dim = {scene['dim']}")
         if particles.material_id.max() >= len(materials):
-            from .scene import SceneError
+            from sph.errors import SceneError
             raise SceneError(f"scene key initial_conditions: {ic} uses material_id up to "
                              f"{int(particles.material_id.max())} but the scene defines "
                              f"{len(materials)} material(s)")
         return particles
-    from .generators import get_generator, resolved_parameters
+    from sph.setup.generators import get_generator, resolved_parameters
     module = get_generator(ic["generator"])
     rng = np.random.default_rng(scene.get("seed", 1))
     return module.make(resolved_parameters(scene), scene, materials, rng)
@@ -59,23 +59,23 @@ def build_processes(scene: dict, particles, materials):
     processes = []
     scheme = None
     if scene["strength"]["enabled"]:
-        from .solid import SolidScheme
+        from sph.scheme.solid import SolidScheme
         scheme = SolidScheme(scene)
     if scene["porosity"]["enabled"]:
-        from .porosity_process import PorosityProcess
+        from sph.porosity.process import PorosityProcess
         processes.append(PorosityProcess(scene))
     if scene["damage"]["enabled"]:
-        from .damage_process import DamageProcess
+        from sph.damage.process import DamageProcess
         processes.append(DamageProcess(scene))
     gravity = scene["gravity"]
     if gravity.get("self_gravity"):
-        from .self_gravity import SelfGravity
+        from sph.gravity.process import SelfGravity
         processes.append(SelfGravity(gravity["G"], gravity["theta"]))
     if gravity.get("external"):
-        from .boundaries import ExternalGravity
+        from sph.boundaries import ExternalGravity
         processes.append(ExternalGravity(gravity["external"]))
     if scene["walls"]:
-        from .boundaries import RigidWalls
+        from sph.boundaries import RigidWalls
         processes.append(RigidWalls(scene["walls"]))
     return scheme, processes
 
@@ -92,18 +92,18 @@ def build_simulation(scene: dict, particles=None) -> Simulation:
     av = scene["artificial_viscosity"]
     sim = Simulation(
         particles, materials, scene["dim"], kernel=kernel, eta=eta,
-        h_min=smoothing.get("h_min", 0.0), h_max=smoothing.get("h_max", np.inf),
+        h_min=smoothing["h_min"], h_max=smoothing.get("h_max", np.inf),
         density_mode=DENSITY_MODES[scene["density"]], av_alpha=av["alpha"],
         av_beta=av["beta"], balsara=av["balsara"], courant=t["courant"],
         accel_factor=t["acceleration_factor"], energy_factor=t["energy_factor"],
-        dt_min=t.get("dt_min", 0.0), dt_max=t.get("dt_max", np.inf),
-        max_neighbours=smoothing.get("max_neighbours", 2048),
-        neighbour_skin=smoothing.get("neighbour_skin", 0.0), scheme=scheme,
+        dt_min=t["dt_min"], dt_max=t.get("dt_max", np.inf),
+        max_neighbours=smoothing["max_neighbours"],
+        neighbour_skin=smoothing["neighbour_skin"], scheme=scheme,
         processes=processes)
     sim.scene = scene
     ic = scene["initial_conditions"]
     if isinstance(ic, dict):
-        from .generators import get_generator, resolved_parameters
+        from sph.setup.generators import get_generator, resolved_parameters
         module = get_generator(ic["generator"])
         if hasattr(module, "summary"):
             sim.scene_summary = module.summary(resolved_parameters(scene), scene, materials)
@@ -189,7 +189,7 @@ class Progress:
 
 
 def _write_xdmf(h5_path: str, n: int, dim: int, fields: list[str]) -> None:
-    from .xdmf import write_xdmf
+    from sph.io.xdmf import write_xdmf
     write_xdmf(h5_path, n, dim, fields)
 
 
@@ -224,7 +224,7 @@ def _run_scene(scene: dict, outdir: str, resume: bool) -> dict:
     snapshot_index = 0
     settle = None
     if stop.get("settle", {}).get("enabled"):
-        from .settling import SettlingMonitor
+        from sph.settling import SettlingMonitor
         settle = SettlingMonitor(stop["settle"], sim)
     if resume and os.path.exists(checkpoint_path):
         meta = load_checkpoint(sim, checkpoint_path)
@@ -305,7 +305,7 @@ def _run_scene(scene: dict, outdir: str, resume: bool) -> dict:
                 termination = f"settled: {settle.reason}"
                 break
             if stop.get("kinetic_energy_threshold") is not None:
-                from .settling import kinetic_energy_at_rest
+                from sph.settling import kinetic_energy_at_rest
                 if kinetic_energy_at_rest(sim, stop["kinetic_energy_threshold"]):
                     termination = "at_rest"
                     break

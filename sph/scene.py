@@ -17,22 +17,26 @@ import os
 import jsonschema
 import yaml
 
-from .materials import MODEL_TABLES, PARAMETER_NAMES, MaterialTable
-from .scene_schema import SCENE_SCHEMA
+from sph.constants import GRAVITATIONAL_CONSTANT
+from sph.errors import SceneError
+from sph.neighbours import DEFAULT_MAX_NEIGHBOURS, DEFAULT_NEIGHBOUR_SKIN
+from sph.materials import MODEL_TABLES, PARAMETER_NAMES, MaterialTable
+from sph.scene_schema import SCENE_SCHEMA
 
 SCENE_DIR = "scenes"
 
 DEFAULTS = {
     "seed": 1,
     "kernel": "cubic_spline",
-    "smoothing": {"h_min": 0.0, "max_neighbours": 2048, "neighbour_skin": 0.1},
+    "smoothing": {"h_min": 0.0, "max_neighbours": DEFAULT_MAX_NEIGHBOURS,
+                  "neighbour_skin": DEFAULT_NEIGHBOUR_SKIN},
     "density": "summation",
     "artificial_viscosity": {"alpha": 1.0, "beta": 2.0, "balsara": True},
     "artificial_stress": {"enabled": False, "epsilon": 0.3, "exponent": 4.0},
     "strength": {"enabled": False, "corrected_gradients": False},
     "damage": {"enabled": False, "damage_factor": 0.15},
     "porosity": {"enabled": False, "distention_factor": 0.01},
-    "gravity": {"self_gravity": False, "G": 6.67430e-11, "theta": 0.5},
+    "gravity": {"self_gravity": False, "G": GRAVITATIONAL_CONSTANT, "theta": 0.5},
     "walls": [],
     "time": {"courant": 0.3, "acceleration_factor": 0.25, "energy_factor": 0.3,
              "dt_min": 0.0},
@@ -42,8 +46,6 @@ DEFAULTS = {
 }
 
 
-class SceneError(ValueError):
-    """A scene is invalid; the message names the key, the value and what was expected."""
 
 
 def builtin_scenes() -> dict[str, str]:
@@ -167,7 +169,7 @@ def resolve_material_record(name: str, spec: dict) -> dict:
     overrides = dict(spec.pop("overrides", {}) or {})
     overrides.update(spec)     # direct parameters at the top level act as overrides
     if library is not None:
-        from .material_library import resolve_material
+        from sph.materials.library import resolve_material
         try:
             record = resolve_material(library, overrides)
         except (KeyError, ValueError) as exc:
@@ -224,7 +226,7 @@ def _configure_from_generator(scene: dict) -> None:
     """
     ic = scene.get("initial_conditions")
     if isinstance(ic, dict) and isinstance(ic.get("generator"), str):
-        from .generators import get_generator
+        from sph.setup.generators import get_generator
         module = get_generator(ic["generator"])
         if hasattr(module, "configure_scene"):
             module.configure_scene(scene)
@@ -250,7 +252,7 @@ def load_scene(source: str | dict, overrides: list[str] | None = None) -> dict:
         raise SceneError(f"scene key initial_conditions: file {scene['initial_conditions']!r} "
                          f"does not exist")
     if isinstance(scene["initial_conditions"], dict):
-        from .generators import check_generator, get_generator, resolved_parameters
+        from sph.setup.generators import check_generator, get_generator, resolved_parameters
         check_generator(scene)
         module = get_generator(scene["initial_conditions"]["generator"])
         if hasattr(module, "material_overrides"):

@@ -2,7 +2,7 @@
 
 Units are SI throughout. Generator-specific parameters live under
 ``initial_conditions.parameters`` and are checked by the generator itself (each one
-declares its own schema in :mod:`sph.generators`).
+declares its own schema in :mod:`sph.setup.generators`).
 """
 from __future__ import annotations
 
@@ -95,7 +95,7 @@ SCENE_SCHEMA = {
         },
         "impact": {
             "type": "object",
-            "description": "parameters of the impact generator (sph.generators.impact), "
+            "description": "parameters of the impact generator (sph.setup.generators.impact), "
                            "checked by it; copied into initial_conditions.parameters",
         },
         "initial_conditions": {

@@ -16,7 +16,7 @@ A process is an object with any of these hooks (all optional):
 * ``potential_energy(sim)`` its contribution to the total energy (e.g. gravity).
 
 A scheme object provides ``density_pass(sim)`` and ``force_pass(sim)``: the fluid scheme in
-this module, the solid scheme (stress tensor) in :mod:`sph.solid`.
+this module, the solid scheme (stress tensor) in :mod:`sph.scheme.solid`.
 """
 from __future__ import annotations
 
@@ -25,12 +25,13 @@ from collections import Counter
 
 import numpy as np
 
-from . import hydro
-from .diagnostics import ConservationLog, NumericalInstability, check_state, conserved_quantities
-from .eos import update_pressure
-from .materials import DENSITY_FLOOR_FRACTION, EOS_MURNAGHAN, RHO0
-from .integrator import DT_COLLAPSE_FRACTION, HYDRO_LIMITERS, drift, hydro_time_step, kick
-from .neighbours import NeighbourList, NeighbourOverflow
+from sph.scheme import fluid
+from sph.diagnostics import ConservationLog, NumericalInstability, check_state, conserved_quantities
+from sph.eos import update_pressure
+from sph.materials import DENSITY_FLOOR_FRACTION, EOS_MURNAGHAN, RHO0
+from sph.integrator import DT_COLLAPSE_FRACTION, HYDRO_LIMITERS, drift, hydro_time_step, kick
+from sph.neighbours import (DEFAULT_MAX_NEIGHBOURS, DEFAULT_NEIGHBOUR_SKIN, NeighbourList,
+                            NeighbourOverflow)
 
 
 class FluidScheme:
@@ -47,12 +48,12 @@ class FluidScheme:
         damaged, so it has no cohesion)."""
         p = sim.particles
         if p.has("damage"):
-            hydro.remove_damaged_tension(p.pressure, p.damage)
+            fluid.remove_damaged_tension(p.pressure, p.damage)
 
     def density_pass(self, sim):
         p = sim.particles
         nb = sim.neighbours
-        hydro.fluid_density_pass(sim.kernel, sim.dim, sim.density_mode, p.position, p.velocity,
+        fluid.fluid_density_pass(sim.kernel, sim.dim, sim.density_mode, p.position, p.velocity,
                                  p.mass, p.smoothing_length, p.density, nb.neighbours,
                                  nb.neighbour_count, sim.density_rate, sim.divergence,
                                  sim.curl, sim.pair_count)
@@ -61,7 +62,7 @@ class FluidScheme:
         p = sim.particles
         nb = sim.neighbours
         self.before_forces_pressure(sim)
-        hydro.fluid_force_pass(sim.kernel, sim.dim, p.position, p.velocity, p.mass,
+        fluid.fluid_force_pass(sim.kernel, sim.dim, p.position, p.velocity, p.mass,
                                p.smoothing_length, p.density, p.pressure, p.sound_speed,
                                sim.divergence, sim.curl, nb.neighbours, nb.neighbour_count,
                                sim.av_alpha, sim.av_beta, sim.balsara, sim.acceleration,
@@ -73,8 +74,8 @@ class Simulation:
                  h_min: float = 0.0, h_max: float = np.inf, density_mode: int = 0,
                  av_alpha: float = 1.0, av_beta: float = 2.0, balsara: bool = True,
                  courant: float = 0.3, accel_factor: float = 0.25, energy_factor: float = 0.3,
-                 dt_min: float = 0.0, dt_max: float = np.inf, max_neighbours: int = 2048,
-                 neighbour_skin: float = 0.0, resort_interval: int = 25, scheme=None,
+                 dt_min: float = 0.0, dt_max: float = np.inf, max_neighbours: int = DEFAULT_MAX_NEIGHBOURS,
+                 neighbour_skin: float = DEFAULT_NEIGHBOUR_SKIN, resort_interval: int = 25, scheme=None,
                  processes=()):
         self.particles = particles
         self.materials = materials
@@ -122,14 +123,14 @@ class Simulation:
             if hasattr(proc, "setup"):
                 proc.setup(self)
         self._evolved = [("specific_internal_energy", "energy_rate")]
-        if self.density_mode == hydro.DENSITY_CONTINUITY:
+        if self.density_mode == fluid.DENSITY_CONTINUITY:
             self._evolved.append(("density", "density_rate"))
         for proc in [self.scheme] + self.processes:
             if hasattr(proc, "evolved"):
                 self._evolved.extend(proc.evolved(self))
         floor = materials.params[:, DENSITY_FLOOR_FRACTION] * materials.params[:, RHO0]
         # continuity density only: a floor of density_floor_fraction * rho0 per material
-        self._density_floor = (floor if (self.density_mode == hydro.DENSITY_CONTINUITY
+        self._density_floor = (floor if (self.density_mode == fluid.DENSITY_CONTINUITY
                                          and np.any(floor > 0)) else None)
         self._half = {name: np.empty_like(self.state(name)) for name, _ in self._evolved}
         self._velocity_half = np.empty_like(particles.velocity)
@@ -209,7 +210,7 @@ class Simulation:
 
     def constrain(self) -> None:
         if self._density_floor is not None:
-            hydro.apply_density_floor(self.particles.density, self.particles.material_id,
+            fluid.apply_density_floor(self.particles.density, self.particles.material_id,
                                       self._density_floor)
         for proc in [self.scheme] + self.processes:
             if hasattr(proc, "constrain"):

@@ -1,4 +1,4 @@
-"""Spherical body generator (sph.body_generator): volume, count, spacing, uniformity, centre.
+"""Spherical body generator (sph.setup.bodies): volume, count, spacing, uniformity, centre.
 
 Reference: the body's volume (4/3 pi R^3 or pi R^2) and its uniform density; tolerances
 are stated per test from measurements at the sizes used here.
@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 from scipy.spatial import cKDTree
 
-from sph.body_generator import body_volume, particle_spacing, sphere_particles
+from sph.setup.bodies import body_volume, particle_spacing, sphere_particles
 
 RADIUS = 250.0  # m
 CASES = [(3, "shells", 6000), (3, "hcp", 6000), (2, "shells", 3000), (2, "hcp", 3000)]

@@ -14,7 +14,7 @@ import math
 import numpy as np
 import pytest
 
-from sph import damage as dmg
+from sph.damage import grady_kipp as dmg
 from sph import materials as mat
 
 N_FLAW_TEST = 10_000

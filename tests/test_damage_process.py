@@ -27,12 +27,12 @@ import h5py
 import numpy as np
 import pytest
 
-from sph import damage as dmg
-from sph.damage_process import DamageProcess
+from sph.damage import grady_kipp as dmg
+from sph.damage.process import DamageProcess
 from sph.materials import BULK_MODULUS, CRACK_SPEED_FRACTION, RHO0, SHEAR_MODULUS
 from sph.run import build_simulation, run_scene
 from sph.scene import load_scene
-from sph.generators.tensile_rod import count_fragments
+from sph.setup.generators.tensile_rod import count_fragments
 
 ROD_OVERRIDES = ["output.snapshots=false"]
 

@@ -3,7 +3,7 @@
 References and tolerances:
 
 * Tillotson pressure vs. an independent vectorised evaluation of eqs. (T1)-(T3) of
-  ``sph.eos_tillotson`` (Tillotson 1962; Benz & Asphaug 1994): ``|dP| <= 1e-12 max(|P|, A)``.
+  ``sph.eos.tillotson`` (Tillotson 1962; Benz & Asphaug 1994): ``|dP| <= 1e-12 max(|P|, A)``.
 * Continuity of ``P`` across ``u = E_iv``, ``u = E_cv`` (``eta < 1``) and ``eta = 1``:
   jumps over a relative step of 1e-10 below ``1e-9 A``.
 * Sound speed vs. a finite difference of ``P`` along the isentrope ``du = (P / rho^2) drho``
@@ -21,9 +21,9 @@ import numpy as np
 import pytest
 from numba import njit
 
-from sph import eos_tillotson as till
-from sph.eos_murnaghan import murnaghan_cold_density, murnaghan_eos, murnaghan_pressure_sound_speed
-from sph.material_library import MATERIALS, params_row
+from sph.eos import tillotson as till
+from sph.eos.murnaghan import murnaghan_cold_density, murnaghan_eos, murnaghan_pressure_sound_speed
+from sph.materials.library import MATERIALS, params_row
 from sph.materials import MURN_K0, MURN_N, N_PARAMS, RHO0, SLOT
 
 TILLOTSON_MATERIALS = sorted(n for n, m in MATERIALS.items() if m["eos"] == "tillotson")

@@ -1,7 +1,7 @@
-"""Run-out measurement of granular deposits (sph.granular), without a simulation."""
+"""Run-out measurement of granular deposits (sph.analysis.granular), without a simulation."""
 import numpy as np
 
-from sph.granular import front_position, thickness_front
+from sph.analysis.granular import front_position, thickness_front
 from sph.particles import Particles
 
 

@@ -1,4 +1,4 @@
-"""Self-gravity (sph.gravity): softened kernel, uniform sphere, tree against direct sum.
+"""Self-gravity (sph.gravity.tree): softened kernel, uniform sphere, tree against direct sum.
 
 References: the uniform sphere's field (g = -G M r / R^3 inside, -G M / r^2 outside,
 Phi = -G M (3 R^2 - r^2) / (2 R^3) inside; reference/numbers.md); the M4 softening of
@@ -13,8 +13,8 @@ import numpy as np
 import pytest
 from scipy.integrate import quad
 
-from sph import gravity
-from sph.body_generator import particle_spacing, sphere_particles
+from sph.gravity import tree as gravity
+from sph.setup.bodies import particle_spacing, sphere_particles
 
 G = gravity.GRAVITATIONAL_CONSTANT
 RADIUS = 1.0e4       # m

@@ -10,7 +10,7 @@ References and tolerances:
 * conservation: momentum to 1e-10 of sum m|v| (pairwise forces), mass to rounding, energy to
   1e-2 of the energy scale (measured ~4e-5 at the default resolution; short, coarse run);
 * bounds: D in [0, 1], alpha in [1, alpha_max] with alpha_max the elastic tension bound
-  of the reversible elastic branch (sph.porosity.elastic_tension_distention, ~alpha_0 + 0.01);
+  of the reversible elastic branch (sph.porosity.p_alpha.elastic_tension_distention, ~alpha_0 + 0.01);
   the impact compacts (alpha < alpha_0) and damages (D > 0) the target near the impact
   point, not at the antipode this early;
 * the library gypsum's porous longitudinal sound speed is the measured 2 km/s (Jutzi 2015
@@ -22,10 +22,10 @@ import h5py
 import numpy as np
 import pytest
 
-from sph import porosity as por
+from sph.porosity import p_alpha as por
 from sph.eos import pressure_derivatives
-from sph.generators.gypsum_impact import TABLE_1
-from sph.material_library import resolve_material
+from sph.setup.generators.gypsum_impact import TABLE_1
+from sph.materials.library import resolve_material
 from sph.materials import SLOT, MaterialTable
 from sph.run import build_simulation, run_scene
 from sph.scene import load_scene

@@ -8,9 +8,10 @@ import numpy as np
 import pytest
 import yaml
 
-from sph.analytic import sedov_shock_radius, sod_l1_density_error
-from sph.scene import SceneError, load_scene
-from sph.snapshot import read_snapshot
+from sph.analysis.analytic import sedov_shock_radius, sod_l1_density_error
+from sph.errors import SceneError
+from sph.scene import load_scene
+from sph.io.snapshot import read_snapshot
 
 SOD_QUIET = ["output.snapshots=false"]
 

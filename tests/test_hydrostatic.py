@@ -1,4 +1,4 @@
-"""Lithostatic initial state (sph.hydrostatic).
+"""Lithostatic initial state (sph.setup.hydrostatic).
 
 References: the closed form P(r) = 2/3 pi G rho^2 (R^2 - r^2) of an incompressible
 self-gravitating sphere (reference/numbers.md); mass continuity and the free-surface
@@ -12,8 +12,8 @@ import numpy as np
 import pytest
 from scipy.integrate import simpson
 
-from sph.body_generator import sphere_particles
-from sph.hydrostatic import (GRAVITATIONAL_CONSTANT as G, assign_lithostatic,
+from sph.setup.bodies import sphere_particles
+from sph.setup.hydrostatic import (GRAVITATIONAL_CONSTANT as G, assign_lithostatic,
                              lithostatic_profile, uniform_density_pressure)
 
 RADIUS = 1.0e5      # m: a 100 km target (Jutzi 2015 section 3.2)

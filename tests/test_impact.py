@@ -87,8 +87,8 @@ def test_summary_records_the_collision(runs):
 
 def test_workflow_contract_keys(tmp_path):
     """Exactly the --set keys of the Snakemake workflow; Q_R gives the projectile."""
-    from sph.generators import resolved_parameters
-    from sph.generators.impact import summary as impact_summary
+    from sph.setup.generators import resolved_parameters
+    from sph.setup.generators.impact import summary as impact_summary
     from sph.scene import build_materials, load_scene
     sets = ["impact.target_radius=5000", "impact.Q_R=200", "impact.speed=3000",
             "impact.angle_deg=45", "impact.target_type=hydro", "impact.n_target=400"]
@@ -123,7 +123,8 @@ def test_target_types_switch_physics():
 
 
 def test_scene_errors_name_the_key():
-    from sph.scene import SceneError, load_scene
+    from sph.errors import SceneError
+    from sph.scene import load_scene
     with pytest.raises(SceneError, match="impact.Q_R"):
         load_scene("impact", ["impact.Q_R=100", "impact.projectile_radius=1000"])
     with pytest.raises(SceneError, match="impact.target_type"):
@@ -133,8 +134,8 @@ def test_scene_errors_name_the_key():
 
 
 def test_initial_state_is_lithostatic_and_damaged():
-    from sph.generators import get_generator, resolved_parameters
-    from sph.hydrostatic import uniform_density_pressure
+    from sph.setup.generators import get_generator, resolved_parameters
+    from sph.setup.hydrostatic import uniform_density_pressure
     from sph.scene import build_materials, load_scene
     scene = load_scene("impact", ["impact.n_target=2000", "impact.target_type=friction",
                                   "impact.target_radius=1e5"])
@@ -143,8 +144,8 @@ def test_initial_state_is_lithostatic_and_damaged():
                                      np.random.default_rng(1))
     target = p.material_id == 0
     r = np.linalg.norm(p.position[target], axis=1)
-    # nearly incompressible at 2.4 MPa (A = 26.7 GPa): the closed form (3) of sph.hydrostatic
-    from sph.generators.self_gravitating_body import cold_pressure_function
+    # nearly incompressible at 2.4 MPa (A = 26.7 GPa): the closed form (3) of sph.setup.hydrostatic
+    from sph.setup.generators.self_gravitating_body import cold_pressure_function
     pressure = np.array([cold_pressure_function(mats, 0, 1.0)(rho) for rho in p.density[target]])
     exact = uniform_density_pressure(r, 1e5, 1300.0, scene["gravity"]["G"])
     assert np.max(np.abs(pressure - exact)) < 2e-3 * exact.max()
@@ -216,7 +217,7 @@ def test_settled_run_reports_its_termination(tmp_path_factory):
 
 
 def test_plot_cross_section(runs, tmp_path):
-    from sph.plotting import plot_cross_section
+    from sph.io.plotting import plot_cross_section
     out = runs["oblique_friction_gravity"][1]
     for field in ("damage", "velocity", "pressure", "density", "distention"):
         path = plot_cross_section(os.path.join(out, "final.h5"), field,

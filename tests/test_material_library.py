@@ -9,7 +9,7 @@ import math
 import numpy as np
 import pytest
 
-from sph.material_library import (
+from sph.materials.library import (
     DESCRIPTIONS,
     MATERIALS,
     list_materials,
@@ -202,7 +202,7 @@ def test_rubber_gray_monaghan_swift():
 
 
 def test_tillotson_bulk_modulus_consistent_with_eos():
-    from sph.eos_tillotson import tillotson_pressure_sound_speed
+    from sph.eos.tillotson import tillotson_pressure_sound_speed
 
     for name, m in MATERIALS.items():
         if m["eos"] != "tillotson":
@@ -218,7 +218,7 @@ def test_docs_tables_in_sync_with_library():
     """docs/materials.md embeds parameter_tables_markdown(); regenerate it when values change."""
     from pathlib import Path
 
-    from sph.material_library import parameter_tables_markdown
+    from sph.materials.library import parameter_tables_markdown
 
     doc = Path(__file__).resolve().parents[1] / "docs" / "materials.md"
     if not doc.exists():

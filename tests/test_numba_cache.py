@@ -17,7 +17,8 @@ def test_fingerprint_follows_any_source_edit(tmp_path):
     shutil.copytree(PACKAGE_DIR, copy, ignore=shutil.ignore_patterns("__pycache__"))
     before = source_fingerprint(copy)
     assert before == source_fingerprint(PACKAGE_DIR)          # content, not location
-    target = copy / "yield_strength.py"                       # a module only called by kernels
+    target = copy / "strength" / "yield_strength.py"          # a module only called by kernels,
+    #                                                           one sub-package down
     target.write_text(target.read_text() + "\n# edited\n")
     assert source_fingerprint(copy) != before
 

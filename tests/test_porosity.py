@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 
 from sph import materials as mat
-from sph import porosity as por
+from sph.porosity import p_alpha as por
 
 QUAD = mat.POROSITY_PALPHA_QUADRATIC
 TWO = mat.POROSITY_PALPHA_TWO_POWER

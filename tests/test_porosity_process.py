@@ -30,7 +30,7 @@ from sph import eos
 from sph.materials import (EOS_IDEAL_GAS, EOS_MURNAGHAN, EOS_TILLOTSON, P_E, P_S,
                            POROSITY_PALPHA_QUADRATIC, SHEAR_MODULUS)
 from sph.particles import Particles
-from sph.porosity import crush_curve_distention
+from sph.porosity.p_alpha import crush_curve_distention
 from sph.run import build_simulation, run_scene
 from sph.scene import build_materials, load_scene
 
@@ -54,13 +54,13 @@ def _fd_check(code, row, rho, u):
                                    (0.8, 1e7), (0.5, 3e7),                      # partial, hot
                                    (0.95, 1e7)])
 def test_eos_derivatives_against_finite_differences(eta, u):
-    from sph.material_library import params_row
+    from sph.materials.library import params_row
     row = params_row("basalt")
     _fd_check(EOS_TILLOTSON, row, eta * 2700.0, u)
 
 
 def test_eos_derivatives_murnaghan_and_ideal_gas():
-    from sph.material_library import params_row
+    from sph.materials.library import params_row
     _fd_check(EOS_MURNAGHAN, params_row("rubber"), 1.05 * params_row("rubber")[0], 0.0)
     _fd_check(EOS_IDEAL_GAS, params_row("ideal_gas"), 1.3, 2.0e5)
 

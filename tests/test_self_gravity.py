@@ -2,7 +2,7 @@
 
 References: the uniform sphere g(r) = -G M r / R^3 inside, -G M / r^2 outside, potential
 inside -G M (3 R^2 - r^2) / (2 R^3) (reference/numbers.md); a self-gravitating body in
-lithostatic equilibrium (sph.hydrostatic) must stay put.
+lithostatic equilibrium (sph.setup.hydrostatic) must stay put.
 """
 import glob
 import json
@@ -12,15 +12,15 @@ import os
 import numpy as np
 import pytest
 
-from sph.gravity import GRAVITATIONAL_CONSTANT as G
+from sph.gravity.tree import GRAVITATIONAL_CONSTANT as G
 
 
 def _uniform_sphere_sim(n=3000, radius=1.0e4, rho=2000.0, n_probe=200):
     """A Simulation of a uniform ball plus massless probe particles outside it."""
-    from sph.body_generator import sphere_particles
+    from sph.setup.bodies import sphere_particles
     from sph.materials import MaterialTable
     from sph.particles import Particles
-    from sph.self_gravity import SelfGravity
+    from sph.gravity.process import SelfGravity
     from sph.simulation import Simulation
 
     pos, vol = sphere_particles(radius, n, 3, "shells", seed=3)
@@ -71,7 +71,8 @@ def test_uniform_sphere_field_through_the_process():
 
 def test_self_gravity_refuses_2d():
     from sph.run import build_simulation
-    from sph.scene import SceneError, load_scene
+    from sph.errors import SceneError
+    from sph.scene import load_scene
     scene = load_scene("elastic_wave", ["dim=2", "gravity.self_gravity=true",
                                         "initial_conditions.parameters.n_along=40"])
     with pytest.raises(SceneError, match="self-gravity is 3D only"):
@@ -79,7 +80,7 @@ def test_self_gravity_refuses_2d():
 
 
 def _profile_state(path, radius):
-    from sph.snapshot import read_snapshot
+    from sph.io.snapshot import read_snapshot
     p, attrs = read_snapshot(path)
     m = p.mass
     com = np.average(p.position, axis=0, weights=m)

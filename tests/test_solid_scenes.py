@@ -7,7 +7,7 @@ import scipy.sparse as sparse
 from scipy.sparse.csgraph import connected_components
 from scipy.spatial import cKDTree
 
-from sph.snapshot import read_snapshot
+from sph.io.snapshot import read_snapshot
 
 
 def _pulse_centroid(path):
@@ -79,7 +79,7 @@ MU_OF_I = ["materials.beads.library=glass_beads_mu_of_I"]
 
 
 def _cliff_runout(out):
-    from sph.granular import runout
+    from sph.analysis.granular import runout
     p, attrs = read_snapshot(str(out / "final.h5"))
     return runout(p, attrs)
 
@@ -152,5 +152,5 @@ def test_cliff_collapse_3d_channel_runs_to_rest(run_scene_cached):
     p, attrs = read_snapshot(str(out / "final.h5"))
     assert p.position[:, 2].min() >= 0.0 and p.position[:, 2].max() <= 0.05
     assert p.position[:, 1].min() >= 0.0
-    from sph.granular import runout
+    from sph.analysis.granular import runout
     assert 0.2 < runout(p, attrs) < 0.9

@@ -113,7 +113,7 @@ def _run_with(tmp_path, monkeypatch, sets, saboteur=None):
 ])
 def test_run_keeps_last_good_and_says_unstable(tmp_path, monkeypatch, case, sets, saboteur,
                                                check):
-    from sph.snapshot import read_snapshot
+    from sph.io.snapshot import read_snapshot
     summary = _run_with(tmp_path, monkeypatch, sets + ["stop.max_steps=20"], saboteur)
     assert summary["termination"].startswith(f"unstable: {check}: particle ")
     assert re.search(r"at step \d+, t = ", summary["termination"])

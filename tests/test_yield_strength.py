@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from sph import materials as mat
-from sph import yield_strength as ys
+from sph.strength import yield_strength as ys
 
 REL = 1e-12
 

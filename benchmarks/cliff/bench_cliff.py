@@ -55,7 +55,7 @@ def main():
     result = json.load(open(path)) if os.path.exists(path) else {"rows": []}
     result.update({"benchmark": "cliff_collapse_runout", "machine": machine(),
                    "date": time.strftime("%Y-%m-%d"),
-                   "how": "benchmarks/cliff/bench_cliff.py; run-out by sph.granular.runout on "
+                   "how": "benchmarks/cliff/bench_cliff.py; run-out by sph.analysis.granular.runout on "
                           "final.h5 (tip of the largest connected deposit + dx/2); the run "
                           "stops when the kinetic energy is below 1e-4 of its maximum"})
     for series in args.only:

@@ -20,10 +20,10 @@ sys.path.insert(0, os.path.join(HERE, "..", ".."))
 
 
 def run_case(a: float, n: int, extra=(), keep: str | None = None, snapshot_interval=0.1) -> dict:
-    from sph.granular import front_position, runout, thickness_front
+    from sph.analysis.granular import front_position, runout, thickness_front
     from sph.run import run_scene
     from sph.scene import load_scene
-    from sph.snapshot import read_snapshot
+    from sph.io.snapshot import read_snapshot
     ov = [f"initial_conditions.parameters.aspect_ratio={a}",
           f"initial_conditions.parameters.n_height={n}",
           f"output.snapshot_interval={snapshot_interval}"] + list(extra)

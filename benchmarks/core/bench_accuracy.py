@@ -40,7 +40,7 @@ def run(scene_name, overrides):
 
 
 def sod():
-    from sph.analytic import sod_l1_density_error
+    from sph.analysis.analytic import sod_l1_density_error
     rows = []
     for n in (100, 200, 400, 800, 1600):
         s, out = run("sod", ["output.snapshots=false", f"initial_conditions.parameters.n_left={n}"])
@@ -53,8 +53,8 @@ def sod():
 
 
 def sedov():
-    from sph.analytic import sedov_shock_radius
-    from sph.snapshot import read_snapshot
+    from sph.analysis.analytic import sedov_shock_radius
+    from sph.io.snapshot import read_snapshot
     from test_hydro_core import sedov_peak_radius
     rows = []
     for n in (16, 24, 32):
@@ -70,7 +70,7 @@ def sedov():
 
 
 def rings():
-    from sph.snapshot import read_snapshot
+    from sph.io.snapshot import read_snapshot
     from test_solid_scenes import _components
     rows = []
     for spacing in (0.4, 0.25, 0.2):

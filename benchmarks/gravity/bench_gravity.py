@@ -1,4 +1,4 @@
-"""Force error versus cost of the tree self-gravity (sph.gravity), against direct summation.
+"""Force error versus cost of the tree self-gravity (sph.gravity.tree), against direct summation.
 
 Usage (from the repository root):
 
@@ -11,7 +11,7 @@ compile   first call of every kernel in a fresh process with an empty Numba cach
           (compile time) and with the warm on-disk cache (load time)
 theta     median / 99th-percentile / maximum relative force error
           |a_tree - a_direct| / |a_direct| and wall time versus theta, N = 1e4, for
-          (a) a uniform sphere (sph.body_generator shells) and (b) a clumpy debris field
+          (a) a uniform sphere (sph.setup.bodies shells) and (b) a clumpy debris field
 tuning    leaf_size / group_size at N = 1e4 and the default theta, one thread, CPU time
 threads   N = 1e4 and 1e5 at the default theta with 1 and 2 threads
 scaling   N = 1e4 .. max_n at the default theta; the direct reference is computed for a
@@ -43,7 +43,7 @@ ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)
 sys.path.insert(0, ROOT)
 
 from sph import gravity  # noqa: E402
-from sph.body_generator import particle_spacing, sphere_particles  # noqa: E402
+from sph.setup.bodies import particle_spacing, sphere_particles  # noqa: E402
 
 RADIUS = 1.0e4
 DENSITY = 2700.0

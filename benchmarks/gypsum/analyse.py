@@ -17,7 +17,7 @@ import h5py
 import numpy as np
 
 from handoff.bodies import find_fragments
-from sph.generators.gypsum_impact import antipodal_velocity
+from sph.setup.generators.gypsum_impact import antipodal_velocity
 
 DAMAGE_THRESHOLD = 0.5
 LINK_FACTOR = 1.5   # (h_i + h_j)/2 * 1.5 ~ 1.8 particle spacings: nearest neighbours linked

@@ -32,7 +32,7 @@ sys.path.insert(0, str(ROOT))
 
 def end_state(final_path: str, G: float) -> dict:
     from handoff.energy_balance import energy_balance
-    from sph.snapshot import read_snapshot
+    from sph.io.snapshot import read_snapshot
     p, attrs = read_snapshot(final_path)
     m = p.mass
     s = np.cbrt(3.0 * m / (4.0 * math.pi * p.density))

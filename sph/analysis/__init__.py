@@ -1,0 +1,1 @@
+"""Measurements and reference solutions: exact Riemann and Sedov solutions, granular run-out."""

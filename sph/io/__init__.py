@@ -1,0 +1,2 @@
+"""Input and output: HDF5 snapshots (:mod:`.snapshot`), XDMF sidecars (:mod:`.xdmf`),
+cross-section plots (:mod:`.plotting`)."""

@@ -1,0 +1,123 @@
+"""Cross-section pictures of a snapshot (Jutzi 2015 Figure 4 style).
+
+``plot_cross_section(file, field, output, slab)`` cuts the particles of a 3D snapshot with
+the slab ``|z| < slab`` around the impact plane z = 0 (default half-thickness 1.5 times
+the median smoothing length), and draws them in the x-y plane as discs of about one
+particle spacing, coloured by ``field``. 2D snapshots are drawn whole; 1D ones as the
+field against x.
+
+Fields: any particle dataset of the snapshot (``density``, ``pressure``,
+``specific_internal_energy``, ``damage``, ``distention``, ``material_id``, ...), an absent
+optional field at its default (damage 0, distention 1), and the derived
+``velocity`` / ``speed`` (magnitude, m/s) and ``porosity`` (1 - 1/alpha). Damage and
+porosity use fixed colour ranges [0, 1]; other fields the 1st-99th percentile of the
+particles shown. Matplotlib's Agg backend renders to a file (no display needed); the
+figure is built on a ``Figure`` object, so the global pyplot state is not touched.
+"""
+from __future__ import annotations
+
+import os
+
+import numpy as np
+
+#: field -> (label, unit, colour map, fixed range or None)
+STYLES = {
+    "damage": ("damage D", "1", "inferno", (0.0, 1.0)),
+    "density": ("density", "kg/m^3", "viridis", None),
+    "distention": ("distention alpha", "1", "cividis", None),
+    "porosity": ("porosity 1 - 1/alpha", "1", "cividis", (0.0, 1.0)),
+    "pressure": ("pressure", "Pa", "coolwarm", None),
+    "velocity": ("speed |v|", "m/s", "magma", None),
+    "speed": ("speed |v|", "m/s", "magma", None),
+    "specific_internal_energy": ("specific internal energy", "J/kg", "plasma", None),
+    "material_id": ("material", "1", "tab10", None),
+    "smoothing_length": ("smoothing length", "m", "viridis", None),
+}
+
+
+def field_values(particles, field: str) -> np.ndarray:
+    """Per-particle values of ``field`` (derived fields included); KeyError if unknown."""
+    if field in ("velocity", "speed", "velocity_magnitude"):
+        return np.linalg.norm(particles.velocity, axis=1)
+    if field == "porosity":
+        alpha = particles.distention if particles.has("distention") else np.ones(particles.n)
+        return 1.0 - 1.0 / alpha
+    if field == "deviatoric_stress" and particles.has(field):
+        s = particles.deviatoric_stress
+        return np.sqrt(0.5 * np.einsum("iab,iab->i", s, s))    # sqrt(J2), Pa
+    if particles.has(field):
+        values = np.asarray(particles.fields[field])
+        if values.ndim > 1:
+            return np.linalg.norm(values.reshape(values.shape[0], -1), axis=1)
+        return values.astype(float)
+    from sph.particles import OPTIONAL_DEFAULTS
+    if field in OPTIONAL_DEFAULTS:
+        return np.full(particles.n, float(OPTIONAL_DEFAULTS[field]))
+    raise KeyError(f"sph plot: unknown field {field!r}; the snapshot has "
+                   f"{sorted(particles.fields)} (and velocity, porosity)")
+
+
+def plot_cross_section(file: str, field: str = "density", output: str | None = None,
+                       slab: float | None = None) -> str:
+    """Draw the z = 0 cross-section of snapshot ``file`` coloured by ``field``; returns the path."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+
+    from sph.io.snapshot import read_snapshot
+
+    particles, attrs = read_snapshot(file)
+    dim = int(attrs["dim"])
+    values = field_values(particles, field)
+    if output is None:
+        output = os.path.splitext(file)[0] + f"_{field}.png"
+    label, unit, cmap, fixed = STYLES.get(field, (field, "", "viridis", None))
+    x = particles.position
+    h = particles.smoothing_length
+    fig = Figure(figsize=(6.4, 5.4), dpi=120)
+    FigureCanvasAgg(fig)
+    ax = fig.add_subplot(1, 1, 1)
+    t = float(attrs.get("time", 0.0))
+    if dim == 1:
+        order = np.argsort(x[:, 0])
+        ax.plot(x[order, 0], values[order], ".", ms=2)
+        ax.set_xlabel("x [m]")
+        ax.set_ylabel(f"{label} [{unit}]")
+        ax.set_title(f"t = {t:.4g} s")
+        fig.savefig(output)
+        return output
+    if dim == 3:
+        if slab is None:
+            slab = 1.5 * float(np.median(h)) if h.size else 0.0
+        keep = np.abs(x[:, 2]) < slab
+    else:
+        keep = np.ones(particles.n, dtype=bool)
+    xs, ys, vs = x[keep, 0], x[keep, 1], values[keep]
+    extent = max(np.ptp(xs) if xs.size else 0.0, np.ptp(ys) if ys.size else 0.0, 1e-300)
+    scale, unit_len = (1e3, "km") if extent > 2e4 else (1.0, "m")
+    if fixed is not None:
+        vmin, vmax = fixed
+    elif vs.size:
+        vmin, vmax = np.percentile(vs, [1.0, 99.0])
+        if vmax <= vmin:
+            vmin, vmax = float(vs.min()), float(vs.max()) + 1e-300
+    else:
+        vmin, vmax = 0.0, 1.0
+    # discs of ~one particle spacing: the marker area in points^2 from h in data units
+    width_in = fig.get_figwidth() * 0.75
+    spacing = np.median(h[keep]) / 1.2 if keep.any() else 1.0
+    points_per_unit = 72.0 * width_in / max(extent, 1e-300)
+    size = max((spacing * points_per_unit) ** 2, 0.5)
+    order = np.argsort(vs)
+    art = ax.scatter(xs[order] / scale, ys[order] / scale, c=vs[order], s=size, cmap=cmap,
+                     vmin=vmin, vmax=vmax, linewidths=0, rasterized=True)
+    ax.set_aspect("equal")
+    ax.set_xlabel(f"x [{unit_len}]")
+    ax.set_ylabel(f"y [{unit_len}]")
+    where = f", |z| < {slab / scale:.3g} {unit_len}" if dim == 3 else ""
+    ax.set_title(f"{label}, t = {t:.4g} s ({int(keep.sum())} particles{where})", fontsize=9)
+    fig.colorbar(art, ax=ax, label=f"{label} [{unit}]")
+    fig.savefig(output)
+    return output
+
+
+__all__ = ["plot_cross_section", "field_values"]

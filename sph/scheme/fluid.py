@@ -1,0 +1,206 @@
+"""Fluid SPH equations: density, velocity divergence/curl, momentum and energy.
+
+Gather form over the symmetric neighbour lists of :mod:`sph.neighbours`, with the
+symmetrised kernel ``W_ij = W(r_ij, h_ij)``, ``h_ij = (h_i + h_j)/2`` (Hernquist & Katz
+1989), so that ``grad_i W_ij = -grad_j W_ji`` exactly and the pair forces cancel.
+
+Density (Monaghan 1992, eqs. 2.7 and 2.9):
+
+    summation:   rho_i = sum_j m_j W_ij  (+ self term m_i W(0, h_i))
+    continuity:  d rho_i / dt = sum_j m_j v_ij . grad_i W_ij
+
+Momentum and energy (Monaghan 1992, eqs. 3.6 and 3.13 with the viscosity of
+:mod:`sph.scheme.artificial_viscosity`):
+
+    dv_i/dt = - sum_j m_j (P_i / rho_i^2 + P_j / rho_j^2 + Pi_ij) grad_i W_ij
+    du_i/dt =   sum_j m_j (P_i / rho_i^2 + Pi_ij / 2) v_ij . grad_i W_ij
+
+The pair sum of m_i dv_i/dt vanishes term by term (momentum to round-off), and the pair
+sums of the kinetic and internal energy changes cancel (total energy conserved by the
+semi-discrete equations; the time integrator sets the remaining error).
+
+These loops serve fluid scenes; :mod:`sph.scheme.solid` holds the stress-tensor variants, so a
+hydro-only scene never touches a deviatoric stress array.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit, prange
+
+from sph.scheme.artificial_viscosity import balsara_factor, viscosity_pair
+from sph.kernels import (PAIR_LOOP_FASTMATH, SUPPORT, kernel_gradient_factor, kernel_value,
+                      kernel_value_and_gradient_factor, per_kernel)
+from sph.numerics import bits_float, float_bits
+
+DENSITY_SUMMATION = 0
+DENSITY_CONTINUITY = 1
+DENSITY_MODES = {"summation": DENSITY_SUMMATION, "continuity": DENSITY_CONTINUITY}
+
+
+def _make_fluid_density_pass(kernel):
+    def fluid_density_pass(dim, density_mode, position, velocity, mass, smoothing_length,
+                           density, neighbours, neighbour_count,
+                           density_rate_out, divergence_out, curl_out, pair_count_out):
+        """Density (summation, written into ``density``) or its rate (continuity),
+        div v and |curl v|.
+
+        ``density`` is read (continuity) or overwritten (summation). The neighbour lists may
+        hold candidates beyond the support (a list reused over several steps carries a
+        skin); they are skipped here, and ``pair_count_out[i]`` counts the pairs inside it.
+        """
+        n = position.shape[0]
+        support2 = SUPPORT * SUPPORT
+        for i in prange(n):
+            hi = smoothing_length[i]
+            xi = position[i, 0]
+            yi = position[i, 1]
+            zi = position[i, 2]
+            vxi = velocity[i, 0]
+            vyi = velocity[i, 1]
+            vzi = velocity[i, 2]
+            rho_sum = mass[i] * kernel_value(kernel, dim, 0.0, hi)
+            drho = 0.0
+            cx = 0.0
+            cy = 0.0
+            cz = 0.0
+            pairs = 0
+            for k in range(neighbour_count[i]):
+                j = neighbours[i, k]
+                dx = xi - position[j, 0]
+                dy = yi - position[j, 1]
+                dz = zi - position[j, 2]
+                r2 = dx * dx + dy * dy + dz * dz
+                h_ij = 0.5 * (hi + smoothing_length[j])
+                if r2 >= support2 * h_ij * h_ij:
+                    continue
+                pairs += 1
+                r = math.sqrt(r2)
+                w, f = kernel_value_and_gradient_factor(kernel, dim, r, 1.0 / h_ij)
+                mj = mass[j]
+                # accumulated in either mode: a branch on the mode here stops LLVM from
+                # vectorising the loop (measured 2.3x slower)
+                rho_sum += mj * w
+                gx = f * dx
+                gy = f * dy
+                gz = f * dz
+                vx = vxi - velocity[j, 0]
+                vy = vyi - velocity[j, 1]
+                vz = vzi - velocity[j, 2]
+                drho += mj * (vx * gx + vy * gy + vz * gz)
+                # curl v_i = -(1/rho_i) sum_j m_j v_ij x grad_i W_ij
+                cx += mj * (vy * gz - vz * gy)
+                cy += mj * (vz * gx - vx * gz)
+                cz += mj * (vx * gy - vy * gx)
+            if density_mode == DENSITY_SUMMATION:
+                density[i] = rho_sum
+            rho = density[i]
+            density_rate_out[i] = drho
+            divergence_out[i] = -drho / rho
+            curl_out[i] = math.sqrt(cx * cx + cy * cy + cz * cz) / rho
+            pair_count_out[i] = pairs
+
+    return fluid_density_pass
+
+
+fluid_density_pass = per_kernel(_make_fluid_density_pass, parallel=True,
+                                fastmath=PAIR_LOOP_FASTMATH)
+
+
+def _make_fluid_force_pass(kernel):
+    def fluid_force_pass(dim, position, velocity, mass, smoothing_length, density,
+                         pressure, sound_speed, divergence, curl, neighbours, neighbour_count,
+                         av_alpha, av_beta, use_balsara,
+                         acceleration_out, energy_rate_out, signal_speed_out):
+        """Acceleration, du/dt and the maximum pair signal speed of every particle."""
+        n = position.shape[0]
+        support2 = SUPPORT * SUPPORT
+        # per-particle factors the pair loop reads for every neighbour: computed once here
+        p_over_rho2 = np.empty(n)
+        balsara = np.ones(n)
+        for i in prange(n):
+            p_over_rho2[i] = pressure[i] / (density[i] * density[i])
+            if use_balsara:
+                balsara[i] = balsara_factor(divergence[i], curl[i], sound_speed[i],
+                                            smoothing_length[i])
+        for i in prange(n):
+            hi = smoothing_length[i]
+            rho_i = density[i]
+            p_over_rho2_i = p_over_rho2[i]
+            ci = sound_speed[i]
+            fi = balsara[i]
+            xi = position[i, 0]
+            yi = position[i, 1]
+            zi = position[i, 2]
+            vxi = velocity[i, 0]
+            vyi = velocity[i, 1]
+            vzi = velocity[i, 2]
+            ax = 0.0
+            ay = 0.0
+            az = 0.0
+            du = 0.0
+            # running max of the (non-negative) pair signal speed, on the bit patterns
+            vsig_max_bits = float_bits(ci)
+            for k in range(neighbour_count[i]):
+                j = neighbours[i, k]
+                dx = xi - position[j, 0]
+                dy = yi - position[j, 1]
+                dz = zi - position[j, 2]
+                r2 = dx * dx + dy * dy + dz * dz
+                h_ij = 0.5 * (hi + smoothing_length[j])
+                if r2 >= support2 * h_ij * h_ij:
+                    continue
+                r = math.sqrt(r2)
+                f = kernel_gradient_factor(kernel, dim, r, 1.0 / h_ij)
+                gx = f * dx
+                gy = f * dy
+                gz = f * dz
+                vx = vxi - velocity[j, 0]
+                vy = vyi - velocity[j, 1]
+                vz = vzi - velocity[j, 2]
+                vdotx = vx * dx + vy * dy + vz * dz
+                cj = sound_speed[j]
+                # branch-free (zero for receding pairs), so that the loop vectorises
+                visc, mu = viscosity_pair(vdotx, r2, h_ij, 0.5 * (ci + cj),
+                                          0.5 * (rho_i + density[j]), av_alpha, av_beta)
+                visc *= 0.5 * (fi + balsara[j])
+                # signal speed (Monaghan 1997): c_i + c_j - 3 w_ij for approaching pairs
+                # (w_ij = v_ij . x_ij / r < 0); r > 0 whenever v_ij . x_ij < 0
+                vsig = ci + cj - 3.0 * min(vdotx, 0.0) / max(r, 1e-300)
+                mj = mass[j]
+                term = mj * (p_over_rho2_i + p_over_rho2[j] + visc)
+                ax -= term * gx
+                ay -= term * gy
+                az -= term * gz
+                du += mj * (p_over_rho2_i + 0.5 * visc) * (vx * gx + vy * gy + vz * gz)
+                vsig_max_bits = max(vsig_max_bits, float_bits(vsig))
+            acceleration_out[i, 0] = ax
+            acceleration_out[i, 1] = ay
+            acceleration_out[i, 2] = az
+            energy_rate_out[i] = du
+            signal_speed_out[i] = bits_float(vsig_max_bits)
+
+    return fluid_force_pass
+
+
+fluid_force_pass = per_kernel(_make_fluid_force_pass, parallel=True, fastmath=PAIR_LOOP_FASTMATH)
+
+
+@njit(cache=True)
+def remove_damaged_tension(pressure, damage):
+    """P -> (1 - D) P where P < 0 (damaged material carries no tension)."""
+    for i in range(pressure.shape[0]):
+        if pressure[i] < 0.0:
+            d = min(max(damage[i], 0.0), 1.0)
+            pressure[i] *= 1.0 - d
+
+
+@njit(cache=True)
+def apply_density_floor(density, material_id, floor):
+    """rho >= floor[material] (miluphcuda keeps ~1 % of rho0): an expanding fragment cloud
+    may otherwise drive the continuity density towards zero or below."""
+    for i in range(density.shape[0]):
+        f = floor[material_id[i]]
+        if density[i] < f:
+            density[i] = f

@@ -1,0 +1,327 @@
+"""Impact of a spherical projectile on a spherical target (Jutzi 2015, sec. 3).
+
+Parameters live under the top-level scene key ``impact:`` (the contract of the Q* workflow:
+``sph run impact --set impact.target_radius=R --set impact.Q_R=Q ...``); when the scene is
+loaded they are copied into ``initial_conditions.parameters`` and validated there.
+
+``target_radius`` R_t (m), ``n_target`` particles in the target
+    The target is a ball of ``n_target`` particles (:func:`sph.setup.bodies.sphere_particles`,
+    ``method`` shells or hcp); the projectile is filled at the same spacing
+    ``dx = (4/3 pi R_t^3 / n_target)^(1/3)``, i.e. with ``max(1, round(n_target (R_p/R_t)^3))``
+    particles.
+``projectile_radius`` R_p (m) *or* ``Q_R`` (J/kg)
+    Give one. With ``Q_R`` the projectile mass follows from the reduced specific impact
+    energy ``Q_R = 0.5 mu v^2 / M_tot`` (Jutzi 2015 eq. 1; Leinhardt & Stewart 2012) for the
+    bulk densities of the two bodies (:func:`reaccumulation.scaling_laws.projectile_radius`).
+    With neither, ``R_p = 0.27 R_t`` (the R_t = 100 km, R_p = 27 km case of Jutzi 2015 Fig. 4).
+``speed`` (m/s, default 3000) and ``angle_deg`` (default 45; 0 = head-on)
+    The impact angle is measured from the surface normal at the point of contact, so the
+    impact parameter is ``b = (R_t + R_p) sin(angle)``. The target rests at the origin; the
+    projectile moves along -x in the plane z = 0 (the impact plane: ``sph plot`` cuts it),
+    offset by +b in y, and starts ``separation`` target spacings (default 2, beyond the kernel
+    support) before contact, so contact happens at ``t_contact = separation dx / speed``.
+``target_type``
+    ============================ ============== ======== ====== ======== =================
+    type                         library        strength damage porosity initial damage D
+    ============================ ============== ======== ====== ======== =================
+    ``hydro``                    qstar_target_1 off      off    off      1
+    ``friction``                 qstar_target_2 on       off    off      1
+    ``friction_crushing``        qstar_target_3 on       off    on       1
+    ``friction_crushing_cohesion`` qstar_target_4 on     on     on       0 (intact)
+    ``basalt_intact``            basalt         on       on     off      0 (intact)
+    ============================ ============== ======== ====== ======== =================
+
+    Targets 1-3 of Jutzi 2015 sec. 3.2 are fully damaged granular bodies (D = 1, no
+    cohesion, no tensile strength); their yield does not depend on D (Y_0 = 0, mu_i = mu_d),
+    so no damage *process* is needed and none runs. Target 4 and the basalt of Benz &
+    Asphaug (1999) start intact with Weibull flaws and the Grady-Kipp damage process on.
+    The hydro type runs the fluid scheme: strength costs nothing there. The crushing types
+    start at distention alpha_0 = rho_s / 1300 kg/m^3 and switch ``porosity.enabled`` on
+    (the P-alpha crushing process); ``damage.enabled`` likewise for the intact types.
+``projectile_material``
+    ``same`` (default): the projectile is the target's material (a copy of
+    ``materials.target``, overrides included, as a separate material ``projectile`` so the
+    two bodies stay distinguishable) in the target's initial damage state. The Q* studies
+    this scene serves (Benz & Asphaug 1999; Jutzi 2015) use projectiles of the target
+    material. Any library name gives an intact projectile of that material instead; the
+    processes its models need (strength, damage, porosity) are then switched on as well.
+``lithostatic`` (default true)
+    With self-gravity each body starts in hydrostatic equilibrium
+    (:mod:`sph.setup.hydrostatic`, with the material's own EOS at the initial distention; see
+    :mod:`sph.setup.generators.self_gravitating_body`): density and pressure from the profile,
+    zero deviatoric stress, u on the cold isentrope.
+
+Keys the scene does not set are filled from the type (``configure_scene``, before the
+defaults): materials ``target``/``projectile``, ``strength/damage/porosity.enabled``,
+``gravity.self_gravity: true``, ``density: continuity``, and the stop rule: the settling
+criterion (:mod:`sph.settling`) with ``t_min = t_contact + 2 R_t / c`` plus a hard maximum
+``stop.t_end = t_contact + t_end_crossing_times R_t / c`` (default 40 crossing times,
+~900 s for R_t = 100 km: Jutzi 2015 shows t = 800 s), ``c`` the target's sound speed
+(porous elastic speed for porous targets, else sqrt(K / rho_0)). ``time.dt_min`` is set to
+1e-6 of the Courant time of one spacing, so a collapsing step stops the run with a
+named failure. SI units throughout.
+"""
+from __future__ import annotations
+
+import copy
+import json
+import math
+
+import numpy as np
+
+from sph.setup.generators.self_gravitating_body import _eta, body_state, particles_from_bodies
+
+TARGET_TYPES = {
+    "hydro": {"library": "qstar_target_1", "strength": False, "damage": False,
+              "porosity": False, "initial_damage": 1.0},
+    "friction": {"library": "qstar_target_2", "strength": True, "damage": False,
+                 "porosity": False, "initial_damage": 1.0},
+    "friction_crushing": {"library": "qstar_target_3", "strength": True, "damage": False,
+                          "porosity": True, "initial_damage": 1.0},
+    "friction_crushing_cohesion": {"library": "qstar_target_4", "strength": True,
+                                   "damage": True, "porosity": True, "initial_damage": 0.0},
+    "basalt_intact": {"library": "basalt", "strength": True, "damage": True,
+                      "porosity": False, "initial_damage": 0.0},
+}
+
+#: R_p / R_t when neither projectile_radius nor Q_R is given (Jutzi 2015 Fig. 4: 27 / 100 km)
+DEFAULT_RADIUS_RATIO = 0.27
+
+PARAMETER_SCHEMA = {
+    "type": "object", "additionalProperties": False,
+    "properties": {
+        "target_radius": {"type": "number", "exclusiveMinimum": 0},
+        "projectile_radius": {"type": ["number", "null"], "exclusiveMinimum": 0},
+        "Q_R": {"type": ["number", "null"], "exclusiveMinimum": 0},
+        "speed": {"type": "number", "exclusiveMinimum": 0},
+        "angle_deg": {"type": "number", "minimum": 0, "exclusiveMaximum": 90},
+        "target_type": {"enum": sorted(TARGET_TYPES)},
+        "n_target": {"type": "integer", "minimum": 1},
+        "projectile_material": {"type": "string"},
+        "method": {"enum": ["shells", "hcp"]},
+        "lithostatic": {"type": "boolean"},
+        "separation": {"type": "number", "minimum": 0},
+        "t_end_crossing_times": {"type": "number", "exclusiveMinimum": 0},
+    },
+}
+DEFAULTS = {"target_radius": 1.0e4, "projectile_radius": None, "Q_R": None, "speed": 3000.0,
+            "angle_deg": 45.0, "target_type": "friction", "n_target": 10000,
+            "projectile_material": "same", "method": "shells", "lithostatic": True,
+            "separation": 2.0, "t_end_crossing_times": 40.0}
+
+
+def _error(key, value, expected):
+    from sph.errors import SceneError
+    raise SceneError(f"scene key impact.{key}: value {value!r} is invalid: {expected}")
+
+
+def _validated(params: dict) -> dict:
+    import jsonschema
+    validator = jsonschema.Draft202012Validator(PARAMETER_SCHEMA)
+    errors = sorted(validator.iter_errors(params), key=lambda e: list(e.absolute_path))
+    if errors:
+        e = errors[0]
+        key = ".".join(str(p) for p in e.absolute_path) or "<impact>"
+        _error(key, e.instance, e.message)
+    if params.get("projectile_radius") is not None and params.get("Q_R") is not None:
+        _error("Q_R", params["Q_R"], "give impact.projectile_radius or impact.Q_R, not both "
+               "(set the other to null)")
+    return params
+
+
+def _record(scene, name):
+    from sph.scene import resolve_material_record
+    return resolve_material_record(name, scene["materials"][name])
+
+
+def _bulk_density(record) -> float:
+    return float(record.get("rho0", 0.0)) / max(float(record.get("alpha_0", 1.0)), 1.0)
+
+
+def sound_speed(record) -> float:
+    """Target sound speed for the time scales (m/s): porous c_e, else sqrt(K / rho_0)."""
+    if record.get("alpha_0", 1.0) > 1.0 and record.get("porous_sound_speed", 0.0) > 0.0:
+        return float(record["porous_sound_speed"])
+    k = record.get("bulk_modulus") or record.get("tillotson_A") or record.get("murnaghan_K0")
+    return math.sqrt(float(k) / float(record["rho0"]))
+
+
+def geometry(params: dict, rho_t: float, rho_p: float) -> dict:
+    """Radii, spacing, particle counts and placement (SI) from the parameters."""
+    from reaccumulation.scaling_laws import projectile_radius as radius_for_q
+    R_t = float(params["target_radius"])
+    v = float(params["speed"])
+    if params.get("projectile_radius") is not None:
+        R_p = float(params["projectile_radius"])
+    elif params.get("Q_R") is not None:
+        try:
+            R_p = float(radius_for_q(params["Q_R"], R_t, rho_t, rho_p, v))
+        except ValueError as exc:
+            _error("Q_R", params["Q_R"], str(exc))
+    else:
+        R_p = DEFAULT_RADIUS_RATIO * R_t
+    n_t = int(params["n_target"])
+    dx = (4.0 / 3.0 * math.pi * R_t**3 / n_t) ** (1.0 / 3.0)
+    n_p = max(1, int(round(n_t * (R_p / R_t) ** 3)))
+    if n_p > 8 * n_t:
+        _error("projectile_radius", R_p, f"a projectile of R_p = {R_p:g} m on R_t = {R_t:g} m "
+               f"would need {n_p} particles (more than 8 n_target); give a projectile no "
+               f"larger than twice the target")
+    theta = math.radians(float(params["angle_deg"]))
+    b = (R_t + R_p) * math.sin(theta)
+    gap = float(params["separation"]) * dx
+    x_contact = math.sqrt((R_t + R_p) ** 2 - b**2)
+    return {"R_t": R_t, "R_p": R_p, "n_target": n_t, "n_projectile": n_p, "spacing": dx,
+            "impact_parameter": b, "projectile_centre": (x_contact + gap, b, 0.0),
+            "projectile_velocity": (-v, 0.0, 0.0), "t_contact": gap / v}
+
+
+def configure_scene(scene: dict) -> None:
+    """Fill the scene keys that follow from the impact parameters (only absent keys)."""
+    ic = scene.setdefault("initial_conditions", {"generator": "impact"})
+    params = dict(DEFAULTS)
+    params.update(ic.get("parameters") or {})
+    params.update(scene.get("impact") or {})
+    _validated(params)
+    ic["parameters"] = dict(params)
+    scene["impact"] = dict(params)
+    kind = TARGET_TYPES[params["target_type"]]
+    materials = scene.get("materials") or {}
+    scene["materials"] = materials
+    target = materials.setdefault("target", {}) or {}
+    materials["target"] = target
+    target.setdefault("library", kind["library"])
+    if "projectile" not in materials:
+        material = params["projectile_material"]
+        materials["projectile"] = (copy.deepcopy(target) if material == "same"
+                                   else {"library": material})
+    need = {key: kind[key] for key in ("strength", "damage", "porosity")}
+    if params["projectile_material"] != "same":
+        # an intact projectile of another material brings its own physics along
+        p_rec = _record(scene, "projectile")
+        need["strength"] |= p_rec.get("yield_model", "none") != "none"
+        need["damage"] |= p_rec.get("damage_model", "none") != "none"
+        need["porosity"] |= p_rec.get("porosity_model", "none") != "none"
+    for key in ("strength", "damage", "porosity"):
+        node = scene.get(key) or {}
+        scene[key] = node
+        node.setdefault("enabled", need[key])
+    gravity = scene.get("gravity") or {}
+    scene["gravity"] = gravity
+    gravity.setdefault("self_gravity", True)
+    scene.setdefault("density", "continuity")
+    # time scales from the target material
+    t_rec, p_rec = _record(scene, "target"), _record(scene, "projectile")
+    geo = geometry(params, _bulk_density(t_rec), _bulk_density(p_rec))
+    c = sound_speed(t_rec)
+    crossing = geo["R_t"] / c
+    stop = scene.get("stop") or {}
+    scene["stop"] = stop
+    stop.setdefault("t_end", geo["t_contact"] + float(params["t_end_crossing_times"]) * crossing)
+    settle = stop.get("settle") or {}
+    stop["settle"] = settle
+    settle.setdefault("enabled", True)
+    settle.setdefault("t_min", geo["t_contact"] + 2.0 * crossing)
+    time_node = scene.get("time") or {}
+    scene["time"] = time_node
+    time_node.setdefault("dt_min", 1.0e-6 * geo["spacing"] / c)
+    output = scene.get("output") or {}
+    scene["output"] = output
+    output.setdefault("snapshot_interval", stop["t_end"] / 10.0)
+
+
+def check(params, scene):
+    from sph.errors import SceneError
+    if scene["dim"] != 3:
+        raise SceneError(f"scene key dim: value {scene['dim']!r}; the impact scene is 3D")
+    for name in ("target", "projectile"):
+        if name not in scene["materials"]:
+            raise SceneError(f"scene key materials.{name}: the impact scene needs materials "
+                             f"'target' and 'projectile'")
+    names = list(scene["materials"])
+    if names.index("target") != 0 or names.index("projectile") != 1:
+        raise SceneError(f"scene key materials: 'target' and 'projectile' must be the first "
+                         f"two materials (got {names})")
+
+
+# realised quantities of the last make(), keyed by the parameters (for summary())
+_REALISED: dict[str, dict] = {}
+
+
+def _key(params, scene):
+    return json.dumps({"params": params, "G": scene["gravity"]["G"],
+                       "self_gravity": scene["gravity"].get("self_gravity"),
+                       "seed": scene.get("seed", 1),
+                       "materials": scene["materials"]}, sort_keys=True, default=str)
+
+
+def make(params, scene, materials, rng):
+    from sph.setup.generators.self_gravitating_body import bulk_reference_density
+    rho_t, _ = bulk_reference_density(materials, 0)
+    rho_p, _ = bulk_reference_density(materials, 1)
+    geo = geometry(params, rho_t, rho_p)
+    kind = TARGET_TYPES[params["target_type"]]
+    lithostatic = bool(params["lithostatic"] and scene["gravity"].get("self_gravity"))
+    G = scene["gravity"]["G"]
+    same = params["projectile_material"] == "same"
+    seeds = rng.integers(2**31, size=2)
+    target = body_state(geo["R_t"], geo["n_target"], materials, 0, G=G,
+                        lithostatic=lithostatic, method=params["method"], seed=int(seeds[0]),
+                        initial_damage=kind["initial_damage"])
+    projectile = body_state(geo["R_p"], geo["n_projectile"], materials, 1, G=G,
+                            lithostatic=lithostatic, method=params["method"],
+                            seed=int(seeds[1]),
+                            initial_damage=kind["initial_damage"] if same else 0.0)
+    particles = particles_from_bodies([target, projectile],
+                                      [(0.0, 0.0, 0.0), geo["projectile_velocity"]],
+                                      [(0.0, 0.0, 0.0), geo["projectile_centre"]], _eta(scene))
+    M_t = float(target["mass"].sum())
+    m_p = float(projectile["mass"].sum())
+    _REALISED[_key(params, scene)] = {
+        "M_t": M_t, "m_p": m_p, "n_target": int(target["position"].shape[0]),
+        "n_projectile": int(projectile["position"].shape[0]),
+        "central_pressure": (target["profile"].central_pressure
+                             if target["profile"] is not None else 0.0)}
+    return particles
+
+
+def summary(params, scene, materials):
+    """Q, Q_R, R_C1 and the ``impact`` record (realised masses of the particles)."""
+    from reaccumulation.scaling_laws import (combined_radius, reduced_specific_impact_energy,
+                                             specific_impact_energy)
+    from sph.setup.generators.self_gravitating_body import bulk_reference_density
+    key = _key(params, scene)
+    if key not in _REALISED:
+        make(params, scene, materials, np.random.default_rng(scene.get("seed", 1)))
+    real = _REALISED[key]
+    rho_t, _ = bulk_reference_density(materials, 0)
+    rho_p, _ = bulk_reference_density(materials, 1)
+    geo = geometry(params, rho_t, rho_p)
+    v = float(params["speed"])
+    M_t, m_p = real["M_t"], real["m_p"]
+    t_rec = scene["materials"]["target"]
+    c = sound_speed(materials.records[0])
+    crossing = geo["R_t"] / c
+    impact = {
+        "R_t": geo["R_t"], "R_p": geo["R_p"], "M_t": M_t, "m_p": m_p, "M_tot": M_t + m_p,
+        "gamma": m_p / M_t, "speed": v, "angle_deg": float(params["angle_deg"]),
+        "impact_parameter": geo["impact_parameter"], "target_type": params["target_type"],
+        "target_material": t_rec.get("library", "custom"),
+        "projectile_material": scene["materials"]["projectile"].get("library", "custom"),
+        "n_target": real["n_target"], "n_projectile": real["n_projectile"],
+        "n_particles": real["n_target"] + real["n_projectile"], "spacing": geo["spacing"],
+        "t_contact": geo["t_contact"], "sound_speed": c, "crossing_time": crossing,
+        "Q_R_requested": params.get("Q_R"),
+        "lithostatic": bool(params["lithostatic"] and scene["gravity"].get("self_gravity")),
+        "central_pressure": real["central_pressure"],
+        "bulk_density_target": rho_t, "bulk_density_projectile": rho_p,
+        "frame": "target at rest at the origin; projectile along -x, impact plane z = 0",
+        "units": "SI",
+    }
+    return {
+        "Q": float(specific_impact_energy(m_p, M_t, v)),
+        "Q_R": float(reduced_specific_impact_energy(m_p, M_t, v)),
+        "R_C1": float(combined_radius(M_t + m_p)),
+        "crossing_time": crossing,
+        "impact": impact,
+    }

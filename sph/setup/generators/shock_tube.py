@@ -1,0 +1,69 @@
+"""1D shock tube (Sod 1978): two uniform gas states separated at x_interface.
+
+Equal-mass particles, so the spacing on each side is inversely proportional to the density;
+the tube ends are free (vacuum) far enough away that their rarefactions do not reach the
+region the test compares (|x| < 0.5 for the default tube of length 2 at t = 0.2).
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from sph.particles import Particles
+from sph.materials import GAMMA
+
+STATE = {"type": "object", "additionalProperties": False,
+         "required": ["density", "pressure"],
+         "properties": {"density": {"type": "number", "exclusiveMinimum": 0},
+                        "pressure": {"type": "number", "exclusiveMinimum": 0},
+                        "velocity": {"type": "number"}}}
+
+PARAMETER_SCHEMA = {
+    "type": "object", "additionalProperties": False,
+    "properties": {
+        "left": STATE, "right": STATE,
+        "x_min": {"type": "number"}, "x_max": {"type": "number"},
+        "x_interface": {"type": "number"},
+        "n_left": {"type": "integer", "minimum": 4},
+    },
+}
+DEFAULTS = {
+    "left": {"density": 1.0, "pressure": 1.0, "velocity": 0.0},
+    "right": {"density": 0.125, "pressure": 0.1, "velocity": 0.0},
+    "x_min": -1.0, "x_max": 1.0, "x_interface": 0.0, "n_left": 400,
+}
+
+
+def check(params, scene):
+    from sph.errors import SceneError
+    if not params["x_min"] < params["x_interface"] < params["x_max"]:
+        raise SceneError("scene key initial_conditions.parameters.x_interface: value "
+                         f"{params['x_interface']!r} must lie between x_min and x_max")
+    if scene["dim"] != 1:
+        raise SceneError(f"scene key dim: value {scene['dim']!r}; the shock_tube generator "
+                         "is one-dimensional (expected 1)")
+
+
+def make(params, scene, materials, rng):
+    left, right = params["left"], params["right"]
+    length_left = params["x_interface"] - params["x_min"]
+    n_left = int(params["n_left"])
+    dx_left = length_left / n_left
+    mass = left["density"] * dx_left
+    dx_right = mass / right["density"]
+    n_right = int(round((params["x_max"] - params["x_interface"]) / dx_right))
+    x_left = params["x_interface"] - dx_left * (np.arange(n_left) + 0.5)
+    x_right = params["x_interface"] + dx_right * (np.arange(n_right) + 0.5)
+    x = np.concatenate([x_left[::-1], x_right])
+    n = x.size
+    gamma = materials.params[0, GAMMA]
+    is_left = x < params["x_interface"]
+    rho = np.where(is_left, left["density"], right["density"])
+    pressure = np.where(is_left, left["pressure"], right["pressure"])
+    vel = np.where(is_left, left.get("velocity", 0.0), right.get("velocity", 0.0))
+    p = Particles(n)
+    p.position[:, 0] = x
+    p.velocity[:, 0] = vel
+    p.mass[:] = mass
+    p.density[:] = rho
+    p.specific_internal_energy[:] = pressure / ((gamma - 1.0) * rho)
+    return p
