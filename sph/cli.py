@@ -15,7 +15,6 @@ import os
 import sys
 
 import numpy as np
-import yaml
 
 
 def _cmd_scenes(args) -> int:

@@ -17,6 +17,8 @@ import os
 import jsonschema
 import yaml
 
+from sph.yaml_loader import load_yaml
+
 from sph.constants import GRAVITATIONAL_CONSTANT
 from sph.errors import SceneError
 from sph.neighbours import DEFAULT_MAX_NEIGHBOURS, DEFAULT_NEIGHBOUR_SKIN
@@ -62,7 +64,7 @@ def scene_descriptions() -> dict[str, str]:
     out = {}
     for name, path in builtin_scenes().items():
         with open(path) as f:
-            data = yaml.safe_load(f)
+            data = load_yaml(f)
         out[name] = str(data.get("description", "")).strip().splitlines()[0]
     return out
 
@@ -78,7 +80,7 @@ def _read_yaml(source: str) -> tuple[dict, str]:
                          f"and no such file")
     with open(path) as f:
         try:
-            data = yaml.safe_load(f)
+            data = load_yaml(f)
         except yaml.YAMLError as exc:
             raise SceneError(f"scene file {path}: not valid YAML: {exc}") from None
     if not isinstance(data, dict):
@@ -94,7 +96,7 @@ def parse_assignment(text: str) -> tuple[list[str], object]:
     if not key:
         raise SceneError(f"--set {text!r}: empty key")
     try:
-        value = yaml.safe_load(raw) if raw.strip() != "" else ""
+        value = load_yaml(raw) if raw.strip() != "" else ""
     except yaml.YAMLError:
         value = raw
     if isinstance(value, str):

@@ -123,8 +123,8 @@ def sod_l1_density_error(snapshot_path: str, x_range=(-0.5, 0.5)) -> float:
     """L1 norm of (rho_SPH - rho_exact) over particles in x_range, per unit length."""
     from sph.io.snapshot import read_snapshot
     particles, attrs = read_snapshot(snapshot_path)
-    import yaml
-    scene = yaml.safe_load(attrs["scene"])
+    from sph.yaml_loader import load_yaml
+    scene = load_yaml(attrs["scene"])
     params = scene["initial_conditions"]["parameters"]
     gamma = scene["materials"]["gas"]["gamma"]
     x = particles.position[:, 0]

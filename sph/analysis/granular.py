@@ -15,15 +15,17 @@ from __future__ import annotations
 
 import numpy as np
 import scipy.sparse as sparse
-import yaml
+
 from scipy.sparse.csgraph import connected_components
 from scipy.spatial import cKDTree
+
+from sph.yaml_loader import load_yaml
 
 FRONT_LINK = 1.5   # particle spacings: neighbours closer than this belong to one deposit
 
 
 def _column(attrs):
-    scene = yaml.safe_load(attrs["scene"])
+    scene = load_yaml(attrs["scene"])
     params = scene["initial_conditions"]["parameters"]
     height = params["height"]
     return height, height / params["aspect_ratio"], height / params["n_height"]
