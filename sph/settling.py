@@ -1,7 +1,7 @@
 """Stop rules that measure the state: the settling criterion and "kinetic energy at rest".
 
 The SPH stage of a collision runs "until the damage and the velocity fields settle"
-(design.md); the N-body stage takes over from there. "Settled" is measured here over a
+(the pipeline design, README "Self-gravity, impacts, settling"); the N-body stage takes over from there. "Settled" is measured here over a
 sliding window of model time ``W``:
 
 * ``W = stop.settle.window`` (s) if given, else ``window_crossing_times`` (default 5) times

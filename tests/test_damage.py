@@ -2,7 +2,7 @@
 
 References and tolerances:
 * flaw statistics (Benz & Asphaug 1994 sec. 3.3; OpenSPH's flaw test as quoted in
-  reference/numbers.md): every particle has >= 1 flaw, total 8N-11N for N = 1e4, Weibull
+  docs/references.md): every particle has >= 1 flaw, total 8N-11N for N = 1e4, Weibull
   exponent recovered within 5 % (statistical, fixed seeds);
 * principal stresses against numpy.linalg.eigvalsh: 1e-10 of the matrix norm;
 * growth: explicit Euler of damage_rate against the exact piecewise solution of
@@ -18,7 +18,7 @@ from sph.damage import grady_kipp as dmg
 from sph import materials as mat
 
 N_FLAW_TEST = 10_000
-K_BASALT = 4.0e35     # m^-3, Benz & Asphaug (1999) basalt (reference/numbers.md)
+K_BASALT = 4.0e35     # m^-3, Benz & Asphaug (1999) basalt (docs/references.md)
 M_BASALT = 9.0
 
 

@@ -1,7 +1,7 @@
 """Self-gravity (sph.gravity.tree): softened kernel, uniform sphere, tree against direct sum.
 
 References: the uniform sphere's field (g = -G M r / R^3 inside, -G M / r^2 outside,
-Phi = -G M (3 R^2 - r^2) / (2 R^3) inside; reference/numbers.md); the M4 softening of
+Phi = -G M (3 R^2 - r^2) / (2 R^3) inside; docs/references.md); the M4 softening of
 Price & Monaghan (2007) appendix A, checked against its definition (phi' = M_W(<r) / r^2
 with the cubic-spline W) and against 1/r beyond 2h; momentum conservation.
 """

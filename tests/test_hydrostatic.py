@@ -1,7 +1,7 @@
 """Lithostatic initial state (sph.setup.hydrostatic).
 
 References: the closed form P(r) = 2/3 pi G rho^2 (R^2 - r^2) of an incompressible
-self-gravitating sphere (reference/numbers.md); mass continuity and the free-surface
+self-gravitating sphere (docs/references.md); mass continuity and the free-surface
 condition P(R) = 0 for a compressible (linear) EOS, and its incompressible limit.
 """
 from __future__ import annotations

@@ -32,7 +32,7 @@ def make_params(**values):
 # Gypsum crush curve of Jutzi (2015) sec. 2.3.2: P_e = 1e7 Pa, P_s = 4e8 Pa.
 GYPSUM = make_params(rho0=RHO_S0, bulk_modulus=K_S, alpha_0=2.0, alpha_e=2.0,
                      P_e=1.0e7, P_s=4.0e8)
-# Pumice two-power curve (Jutzi et al. 2009 via the miluphcuda docs, reference/numbers.md)
+# Pumice two-power curve (Jutzi et al. 2009 via the miluphcuda docs, docs/references.md)
 # with alpha_0 = alpha_e so the state starts on the curve.
 PUMICE = make_params(rho0=RHO_S0, bulk_modulus=K_S, alpha_0=4.64, alpha_e=4.64, alpha_t=1.90,
                      P_e=1.0e6, P_t=6.8e7, P_s=2.13e8, crush_n1=12.0, crush_n2=3.0)

@@ -1,7 +1,7 @@
 """Scaling laws against hand-computed values (arithmetic in the comments).
 
 References: Jutzi (2015) eq. 1; Leinhardt & Stewart (2012, LS2012) eqs. 1, 5, 11-12, 22-23,
-28, 44; Benz & Asphaug (1999) Table III (see reference/numbers.md, "Scaling laws").
+28, 44; Benz & Asphaug (1999) Table III (see docs/references.md, "Scaling laws").
 """
 import math
 

@@ -1,7 +1,7 @@
 """Self-gravity as a process: the field of a uniform sphere, and a body in equilibrium.
 
 References: the uniform sphere g(r) = -G M r / R^3 inside, -G M / r^2 outside, potential
-inside -G M (3 R^2 - r^2) / (2 R^3) (reference/numbers.md); a self-gravitating body in
+inside -G M (3 R^2 - r^2) / (2 R^3) (docs/references.md); a self-gravitating body in
 lithostatic equilibrium (sph.setup.hydrostatic) must stay put.
 """
 import glob

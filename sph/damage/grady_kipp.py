@@ -46,7 +46,7 @@ Limits
 Time step
     :func:`damage_time_step` keeps the change of ``D^(1/3)`` per step below
     ``max_change`` (default 0.15, miluphcuda's damage limiter; see
-    reference/numbers.md).
+    docs/references.md).
 
 Conventions for the integrator: the evolved state variable is ``s = D^(1/3)`` (called
 ``damage_cuberoot`` here); snapshots store ``D = s^3``. Per step and particle:
@@ -86,7 +86,7 @@ __all__ = [
     "DAMAGE_MAX_CHANGE_PER_STEP",
 ]
 
-#: Largest change of D^(1/3) per time step (miluphcuda's damage limiter, reference/numbers.md).
+#: Largest change of D^(1/3) per time step (miluphcuda's damage limiter, docs/references.md).
 DAMAGE_MAX_CHANGE_PER_STEP = 0.15
 
 

@@ -24,7 +24,7 @@ Crush curves ``alpha_c(P)`` (plastic compaction; ``P`` is the bulk pressure)
     published, anchored at ``alpha_e``. miluphcuda instead rescales the plastic branch by
     ``(alpha_0 - 1)/(alpha_e - 1)`` so that it starts at the initial distention; here a
     state that starts *below* the curve (``alpha_0 < alpha_e``, e.g. the pumice set of
-    reference/numbers.md) stays elastic until the curve comes down to it.
+    docs/references.md) stays elastic until the curve comes down to it.
 
 Elastic regime
     Below the crush curve (``P <= P_e``, or unloading) the distention follows the elastic
@@ -78,7 +78,7 @@ Deviatoric stress (Jutzi et al. 2008 sec. 2.3)
 Time step
     :func:`distention_time_step` keeps the relative change of alpha per step below
     ``max_relative_change`` (default 1e-2, the order of miluphcuda's limiter quoted in
-    reference/numbers.md).
+    docs/references.md).
 
 Integrator order per step (see docs/solid_physics.md): EOS at ``rho_s = alpha rho`` gives
 ``P_s, dP_s/drho_s, dP_s/du``; ``P = P_s / alpha``; the hydro loop gives ``drho/dt, du/dt``;
