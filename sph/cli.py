@@ -1,6 +1,7 @@
 """Command-line interface: ``sph run | scenes | inspect | plot``.
 
     sph run SCENE [-o DIR] [--set key.path=value ...]   run a built-in scene or a YAML file
+    sph run SCENE -o DIR --overwrite                     replace the run already in DIR
     sph run --resume DIR                                 continue a killed run from its checkpoint
     sph scenes                                           list the built-in scenes
     sph inspect FILE.h5                                  what a snapshot holds
@@ -16,6 +17,9 @@ import sys
 
 import numpy as np
 
+from sph.errors import (EXIT_INTERRUPTED, EXIT_INVALID_INPUT, EXIT_NUMERICAL_TROUBLE, EXIT_OK,
+                        InputFileError, RunDirectoryError, SceneError)
+
 
 def _cmd_scenes(args) -> int:
     from sph.scene import scene_descriptions
@@ -24,68 +28,92 @@ def _cmd_scenes(args) -> int:
     return 0
 
 
+def _fail(command: str, exc: Exception) -> int:
+    """One line on stderr, exit 2: the contract for every invalid input (README)."""
+    print(f"sph {command}: {exc}", file=sys.stderr)
+    return EXIT_INVALID_INPUT
+
+
+def _resolve_run(args):
+    """(scene, outdir) of a new run or a resume; every check before any compute."""
+    from sph.run_directory import check_resume, claim
+    from sph.scene import load_scene, scene_to_yaml
+    if args.resume:
+        outdir = args.resume
+        scene_path = os.path.join(outdir, "scene.yaml")
+        if not os.path.exists(scene_path):
+            raise RunDirectoryError(f"--resume {outdir}: {scene_path} not found (not a run "
+                                    f"directory?)")
+        scene = load_scene(scene_path, args.set)
+        requested = load_scene(args.scene, args.set) if args.scene else None
+        check_resume(outdir, scene, requested)
+        return scene, outdir
+    if not args.scene:
+        raise SceneError("give a SCENE (see `sph scenes`) or --resume DIR")
+    scene = load_scene(args.scene, args.set)
+    outdir = args.output or os.path.join("runs", scene["name"])
+    claim(outdir, scene, overwrite=args.overwrite)
+    with open(os.path.join(outdir, "scene.yaml"), "w") as f:
+        f.write(scene_to_yaml(scene))
+    return scene, outdir
+
+
 def _cmd_run(args) -> int:
     from sph.run import run_scene
-    from sph.errors import SceneError
-    from sph.scene import load_scene, scene_to_yaml
     try:
-        if args.resume:
-            outdir = args.resume
-            scene_path = os.path.join(outdir, "scene.yaml")
-            if not os.path.exists(scene_path):
-                print(f"sph run --resume: {scene_path} not found (not a run directory?)",
-                      file=sys.stderr)
-                return 2
-            scene = load_scene(scene_path, args.set)
-        else:
-            if not args.scene:
-                print("sph run: give a SCENE (see `sph scenes`) or --resume DIR", file=sys.stderr)
-                return 2
-            scene = load_scene(args.scene, args.set)
-            outdir = args.output or os.path.join("runs", scene["name"])
+        scene, outdir = _resolve_run(args)
     except SceneError as exc:
-        print(f"sph run: invalid scene: {exc}", file=sys.stderr)
-        return 2
-    os.makedirs(outdir, exist_ok=True)
-    if not args.resume:
-        with open(os.path.join(outdir, "scene.yaml"), "w") as f:
-            f.write(scene_to_yaml(scene))
-    summary = run_scene(scene, outdir, resume=bool(args.resume))
+        return _fail("run", f"invalid scene: {exc}")
+    except (RunDirectoryError, InputFileError) as exc:
+        return _fail("run", exc)
+    try:
+        summary = run_scene(scene, outdir, resume=bool(args.resume))
+    except InputFileError as exc:          # e.g. initial_conditions file, corrupt checkpoint
+        return _fail("run", exc)
     print(json.dumps({k: summary[k] for k in (
         "n_particles", "steps", "t_end", "wall_time_s", "termination", "energy_error",
         "momentum_error", "pair_interactions_per_s")}, indent=2))
-    return 0 if not summary["termination"].startswith("unstable") else 3
+    if summary["termination"] == "interrupted":
+        return EXIT_INTERRUPTED
+    return EXIT_NUMERICAL_TROUBLE if summary["termination"].startswith("unstable") else EXIT_OK
 
 
 def _cmd_inspect(args) -> int:
     from sph.io.snapshot import read_snapshot
     import h5py
-    particles, attrs = read_snapshot(args.file)
+    try:
+        # values are not checked: inspect is how one looks at a broken state
+        particles, attrs = read_snapshot(args.file, check_values=False)
+    except InputFileError as exc:
+        return _fail("inspect", exc)
     print(f"{args.file}: t = {attrs.get('time', 0):.6g} s, dim = {attrs['dim']}, "
           f"N = {particles.n}, units = {attrs.get('units')}, code {attrs.get('code_version')}")
     with h5py.File(args.file, "r") as f:
         for name, dset in f["particles"].items():
             data = dset[()]
             units = dset.attrs.get("units", "?")
-            if data.ndim > 1:
-                mag = np.linalg.norm(data.reshape(data.shape[0], -1), axis=1)
-                print(f"  {name:26s} {str(data.shape):14s} [{units}]  |.| in "
-                      f"[{mag.min():.4g}, {mag.max():.4g}]")
-            else:
-                print(f"  {name:26s} {str(data.shape):14s} [{units}]  in "
-                      f"[{data.min():.4g}, {data.max():.4g}]")
+            values = (np.linalg.norm(data.reshape(data.shape[0], -1), axis=1)
+                      if data.ndim > 1 else data)
+            label = "|.| in" if data.ndim > 1 else "in"
+            print(f"  {name:26s} {str(data.shape):14s} [{units}]  {label} "
+                  f"[{np.nanmin(values):.4g}, {np.nanmax(values):.4g}]"
+                  + (f"  ({int(np.sum(~np.isfinite(values)))} not finite)"
+                     if not np.isfinite(values).all() else ""))
         if "materials" in f:
             for name, g in f["materials"].items():
                 print(f"  material {int(g.attrs['material_id'])}: {name} (eos {g.attrs.get('eos')}, "
                       f"yield {g.attrs.get('yield_model')}, porosity {g.attrs.get('porosity_model')})")
-    return 0
+    return EXIT_OK
 
 
 def _cmd_plot(args) -> int:
     from sph.io.plotting import plot_cross_section
-    path = plot_cross_section(args.file, args.field, args.output, slab=args.slab)
+    try:
+        path = plot_cross_section(args.file, args.field, args.output, slab=args.slab)
+    except InputFileError as exc:
+        return _fail("plot", exc)
     print(path)
-    return 0
+    return EXIT_OK
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -99,6 +127,8 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("--set", action="append", default=[], metavar="KEY.PATH=VALUE",
                      help="override a scene value (repeatable)")
     run.add_argument("--resume", metavar="DIR", help="continue the run in DIR from its checkpoint")
+    run.add_argument("--overwrite", action="store_true",
+                     help="replace the run already in the output directory (deletes it)")
     run.set_defaults(func=_cmd_run)
     scenes = sub.add_parser("scenes", help="list the built-in scenes")
     scenes.set_defaults(func=_cmd_scenes)

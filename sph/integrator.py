@@ -13,6 +13,11 @@ The step size is the minimum over particles and over the limiters of the process
 are on; the limiter that set it is recorded for every step:
 
 * ``courant``:      dt = C_cfl h_i / v_sig,i (v_sig from the pair signal speeds, Monaghan 1997)
+* ``displacement``: dt = C_cfl h_i / |v_i|: no particle moves more than C_cfl of its own h in
+                    a step, whatever its neighbours. The signal speed sees only relative
+                    motion of *pairs*, so a projectile that has no pair with the target yet
+                    could otherwise step across it before contact (tunnelling; at 1e6 m/s it
+                    passed through the target untouched). It binds only where |v| > v_sig.
 * ``acceleration``: dt = C_a sqrt(h_i / |a_i|)
 * ``energy``:       dt = C_u (u_i + u_floor,i) / |du_i/dt| for cooling particles, with the
                     floor u_floor = 1e-4 c_i^2 (a change of u that small does not move the
@@ -59,11 +64,13 @@ def drift(position, velocity, dt):
 
 
 @njit(cache=True)
-def hydro_time_step(smoothing_length, signal_speed, sound_speed, acceleration, energy,
-                    energy_rate, courant, accel_factor, energy_factor):
-    """Minimum dt of the Courant, acceleration and energy limiters, and which one bound.
+def hydro_time_step(smoothing_length, signal_speed, sound_speed, velocity, acceleration,
+                    energy, energy_rate, courant, accel_factor, energy_factor):
+    """Minimum dt of the Courant, displacement, acceleration and energy limiters, and which
+    one bound.
 
-    Returns (dt, limiter, particle) with limiter 0 courant, 1 acceleration, 2 energy.
+    Returns (dt, limiter, particle) with limiter 0 courant, 1 acceleration, 2 energy,
+    3 displacement (the order of :data:`HYDRO_LIMITERS`).
     """
     n = smoothing_length.shape[0]
     best = np.inf
@@ -76,6 +83,11 @@ def hydro_time_step(smoothing_length, signal_speed, sound_speed, acceleration, e
             dt = courant * h / vs
             if dt < best:
                 best, which, particle = dt, 0, i
+        v2 = velocity[i, 0] ** 2 + velocity[i, 1] ** 2 + velocity[i, 2] ** 2
+        if v2 > vs * vs:
+            dt = courant * h / math.sqrt(v2)
+            if dt < best:
+                best, which, particle = dt, 3, i
         a2 = acceleration[i, 0] ** 2 + acceleration[i, 1] ** 2 + acceleration[i, 2] ** 2
         if a2 > 0.0 and accel_factor > 0.0:
             dt = accel_factor * math.sqrt(h / math.sqrt(a2))
@@ -90,4 +102,4 @@ def hydro_time_step(smoothing_length, signal_speed, sound_speed, acceleration, e
     return best, which, particle
 
 
-HYDRO_LIMITERS = ("courant", "acceleration", "energy")
+HYDRO_LIMITERS = ("courant", "acceleration", "energy", "displacement")

@@ -8,9 +8,16 @@
 * ``checkpoint.npz`` -- the full integrator state at a cadence, for ``sph run --resume``,
 * ``summary.json`` -- what happened: counts, errors, wall time, why it stopped.
 
-Numerical trouble raises :class:`~sph.diagnostics.NumericalInstability`; the run then keeps
-the state of the last good step as ``last_good.h5``, writes the summary with
-``termination = "unstable: ..."`` and exits non-zero from the CLI.
+Numerical trouble raises :class:`~sph.diagnostics.NumericalInstability` (a neighbour
+overflow is turned into one, naming the particle); the run then keeps the state of the last
+good step as ``last_good.h5`` (stamped with that state's own time), writes the summary with
+``termination = "unstable: ..."`` and the CLI exits 3. SIGINT (Ctrl-C) ends the run after the
+step in progress: a checkpoint, the summary with ``termination = "interrupted"``, exit 130.
+
+The loop is :class:`RunLoop`, a list of small steps: start (restore or initialise), then per
+step the stop rules, the step, the checks, the outputs due; at the end the summary
+(:func:`build_summary`). Directory ownership (refusing another run's directory, resume
+fingerprints) is :mod:`sph.run_directory`; checkpoints are :mod:`sph.checkpoint`.
 """
 from __future__ import annotations
 
@@ -29,6 +36,7 @@ from sph.scheme.fluid import DENSITY_MODES
 from sph.neighbours import NeighbourOverflow
 from sph.scene import build_materials, scene_to_yaml
 from sph.simulation import Simulation
+from sph.checkpoint import CHECKPOINT_NAME, load_checkpoint, save_checkpoint
 from sph.io.snapshot import read_snapshot, write_snapshot
 
 log = logging.getLogger("sph")
@@ -37,16 +45,8 @@ log = logging.getLogger("sph")
 def make_initial_particles(scene: dict, materials):
     ic = scene["initial_conditions"]
     if isinstance(ic, str):
-        particles, attrs = read_snapshot(ic)
-        if int(attrs["dim"]) != scene["dim"]:
-            from sph.errors import SceneError
-            raise SceneError(f"scene key initial_conditions: {ic} has dim = {attrs['dim']}, "
-                             f"the scene has dim = {scene['dim']}")
-        if particles.material_id.max() >= len(materials):
-            from sph.errors import SceneError
-            raise SceneError(f"scene key initial_conditions: {ic} uses material_id up to "
-                             f"{int(particles.material_id.max())} but the scene defines "
-                             f"{len(materials)} material(s)")
+        # dim, material ids and values were checked when the scene was loaded
+        particles, _ = read_snapshot(ic)
         return particles
     from sph.setup.generators import get_generator, resolved_parameters
     module = get_generator(ic["generator"])
@@ -111,71 +111,34 @@ def build_simulation(scene: dict, particles=None) -> Simulation:
     return sim
 
 
-# -- checkpoints ------------------------------------------------------------------------
-def save_checkpoint(sim: Simulation, path: str, extra: dict) -> None:
-    data = {f"particle/{k}": v for k, v in sim.particles.fields.items()}
-    data.update({f"array/{k}": v for k, v in sim.arrays.items()})
-    data["neighbour_order"] = sim.neighbours.order
-    for k, v in sim.neighbours.checkpoint_state().items():
-        data[f"neighbours/{k}"] = v
-    for proc in sim.processes:
-        if hasattr(proc, "checkpoint_state"):
-            for k, v in proc.checkpoint_state(sim).items():
-                data[f"process/{type(proc).__name__}/{k}"] = v
-    meta = {"time": sim.time, "step": sim.step_count, "dt": sim.dt, "limiter": sim.limiter,
-            "limiter_particle": sim.limiter_particle,
-            "limiter_counts": dict(sim.limiter_counts),
-            "pair_interactions": sim.pair_interactions, "code_version": __version__, **extra}
-    data["meta"] = np.array(json.dumps(meta))
-    tmp = path + ".tmp.npz"
-    np.savez(tmp, **data)
-    os.replace(tmp, path)
+# -- progress -----------------------------------------------------------------------------
+#: seconds between progress lines when stderr is not a terminal (a log file, a batch job)
+LOG_INTERVAL_S = 10.0
 
 
-def load_checkpoint(sim: Simulation, path: str) -> dict:
-    with np.load(path, allow_pickle=False) as f:
-        meta = json.loads(str(f["meta"]))
-        for key in f.files:
-            if key.startswith("particle/"):
-                sim.particles.fields[key[9:]] = f[key].copy()
-            elif key.startswith("array/"):
-                sim.arrays[key[6:]] = f[key].copy()
-        sim.neighbours.restore_state({k[11:]: f[k].copy() for k in f.files
-                                      if k.startswith("neighbours/")}, sim.dim)
-        sim.neighbours.order = f["neighbour_order"].copy()
-        for proc in sim.processes:
-            prefix = f"process/{type(proc).__name__}/"
-            state = {k[len(prefix):]: f[k].copy() for k in f.files if k.startswith(prefix)}
-            if state and hasattr(proc, "restore_state"):
-                proc.restore_state(sim, state)
-    sim._refresh_aliases()
-    sim.time = meta["time"]
-    sim.step_count = meta["step"]
-    sim.dt = meta["dt"]
-    sim.limiter = meta["limiter"]
-    sim.limiter_particle = meta["limiter_particle"]
-    sim.limiter_counts.update(meta["limiter_counts"])
-    sim.pair_interactions = meta["pair_interactions"]
-    return meta
-
-
-# -- the run loop -------------------------------------------------------------------------
 class Progress:
-    """A one-line progress display on a terminal; periodic log lines otherwise."""
+    """A one-line progress display on a terminal; a log line every LOG_INTERVAL_S otherwise.
 
-    def __init__(self, t_end: float):
+    It shows the model time against ``t_end`` and, when the settling rule is on, how far the
+    settling test is from passing (a settled run ends long before ``t_end``).
+    """
+
+    def __init__(self, t_end: float, settle=None):
         self.t_end = t_end
+        self.settle = settle
         self.tty = sys.stderr.isatty()
-        self.last = 0.0
+        self.last = -np.inf
 
     def update(self, sim, force=False):
         now = _time.perf_counter()
-        if not force and now - self.last < (0.5 if self.tty else 30.0):
+        if not force and now - self.last < (0.5 if self.tty else LOG_INTERVAL_S):
             return
         self.last = now
         frac = min(1.0, sim.time / self.t_end)
         text = (f"t = {sim.time:.4g} / {self.t_end:.4g} s ({100 * frac:5.1f} %)  "
                 f"step {sim.step_count}  dt = {sim.dt:.3g} s [{sim.limiter}]")
+        if self.settle is not None:
+            text += "  " + self.settle.progress_text()
         if self.tty:
             bar = "#" * int(30 * frac)
             sys.stderr.write(f"\r[{bar:<30}] {text}   ")
@@ -188,10 +151,36 @@ class Progress:
             sys.stderr.write("\n")
 
 
-def _write_xdmf(h5_path: str, n: int, dim: int, fields: list[str]) -> None:
-    from sph.io.xdmf import write_xdmf
-    write_xdmf(h5_path, n, dim, fields)
+class _InterruptFlag:
+    """SIGINT sets a flag that the loop checks after each step (a compiled kernel cannot be
+    interrupted mid-pass anyway); a second Ctrl-C interrupts at once."""
 
+    def __init__(self):
+        self.raised = False
+        self._previous = None
+
+    def __enter__(self):
+        import signal
+        import threading
+        if threading.current_thread() is threading.main_thread():
+            self._previous = signal.signal(signal.SIGINT, self._handle)
+        return self
+
+    def _handle(self, signum, frame):
+        if self.raised:
+            raise KeyboardInterrupt
+        self.raised = True
+
+    def __exit__(self, *exc):
+        import signal
+        if self._previous is not None:
+            signal.signal(signal.SIGINT, self._previous)
+        return False
+
+
+DIAGNOSTICS_HEADER = ("time,step,dt,limiter,total_energy,kinetic_energy,internal_energy,"
+                      "potential_energy,energy_error,momentum_error,"
+                      "angular_momentum_error,mass_error\n")
 
 #: below this many particles a run uses one thread: the compiled loops then take well under
 #: a millisecond and the start-up of a parallel region would dominate the step
@@ -203,165 +192,248 @@ def run_scene(scene: dict, outdir: str, resume: bool = False) -> dict:
     import numba
     threads_before = numba.get_num_threads()
     try:
-        return _run_scene(scene, outdir, resume)
+        return RunLoop(scene, outdir, resume).run()
     finally:
         numba.set_num_threads(threads_before)
 
 
-def _run_scene(scene: dict, outdir: str, resume: bool) -> dict:
-    import numba
-    os.makedirs(outdir, exist_ok=True)
-    wall_start = _time.perf_counter()
-    scene_yaml = scene_to_yaml(scene)
-    sim = build_simulation(scene)
-    if sim.particles.n < SERIAL_BELOW_PARTICLES:
-        numba.set_num_threads(1)
-    stop = scene["stop"]
-    out = scene["output"]
-    t_end = float(stop["t_end"])
-    checkpoint_path = os.path.join(outdir, "checkpoint.npz")
-    snapshot_interval = out.get("snapshot_interval", t_end)
-    snapshot_index = 0
-    settle = None
-    if stop.get("settle", {}).get("enabled"):
-        from sph.settling import SettlingMonitor
-        settle = SettlingMonitor(stop["settle"], sim)
-    if resume and os.path.exists(checkpoint_path):
-        meta = load_checkpoint(sim, checkpoint_path)
-        snapshot_index = meta["snapshot_index"]
-        conservation = ConservationLog(meta["initial_conserved"] | {
-            "momentum": np.array(meta["initial_conserved"]["momentum"]),
-            "angular_momentum": np.array(meta["initial_conserved"]["angular_momentum"])})
-        if settle is not None and "settle" in meta:
-            settle.restore(meta["settle"])
+class RunLoop:
+    """One run of a scene: the state it carries between the small steps of the loop."""
+
+    def __init__(self, scene: dict, outdir: str, resume: bool):
+        from sph.run_directory import scene_fingerprint
+        self.scene, self.outdir, self.resume = scene, outdir, resume
+        self.stop, self.out = scene["stop"], scene["output"]
+        self.t_end = float(self.stop["t_end"])
+        self.scene_yaml = scene_to_yaml(scene)
+        self.fingerprint = scene_fingerprint(scene)
+        self.checkpoint_path = os.path.join(outdir, CHECKPOINT_NAME)
+        self.snapshot_interval = self.out.get("snapshot_interval", self.t_end)
+        self.snapshot_index = 0
+        self.termination = None
+        self.last_good = None            # (particles, time, step) before the current step
+        self.conservation = None
+        self.wall_before = 0.0           # wall time of earlier segments (a resumed run)
+        self.segments = 1
+        self.sim = self.settle = self.diag_file = None
+
+    # -- the loop -------------------------------------------------------------------------
+    def run(self) -> dict:
+        import numba
+        os.makedirs(self.outdir, exist_ok=True)
+        self.wall_start = _time.perf_counter()
+        self.sim = build_simulation(self.scene)
+        if self.sim.particles.n < SERIAL_BELOW_PARTICLES:
+            numba.set_num_threads(1)
+        if self.stop.get("settle", {}).get("enabled"):
+            from sph.settling import SettlingMonitor
+            self.settle = SettlingMonitor(self.stop["settle"], self.sim)
+        self.progress = Progress(self.t_end, self.settle)
+        self.steps_at_start = None
+        with _InterruptFlag() as interrupt:
+            try:
+                self._start()
+                while self.termination is None:
+                    self.termination = self._stop_rule(interrupt)
+                    if self.termination is None:
+                        self._advance()
+            except (NumericalInstability, NeighbourOverflow) as exc:
+                self._record_instability(exc)
+        self.progress.close()
+        return self._finish()
+
+    def _start(self) -> None:
+        """Restore the checkpoint or initialise; open the diagnostics; the first snapshot."""
+        sim = self.sim
+        self.loop_start = _time.perf_counter()
+        if self.resume:
+            self._restore()
+        else:
+            self.steps_at_start = sim.step_count
+            sim.initialise()
+            sim.check()
+            self.conservation = ConservationLog(sim.conserved())
+        self.steps_at_start = sim.step_count
+        self.initial_json = {k: (v.tolist() if isinstance(v, np.ndarray) else v)
+                             for k, v in self.conservation.initial.items()}
+        self.diag_file = open(os.path.join(self.outdir, "diagnostics.csv"),
+                              "a" if self.resume else "w")
+        if not self.resume or self.diag_file.tell() == 0:
+            self.diag_file.write(DIAGNOSTICS_HEADER)
+        if self.out.get("snapshots") and self.snapshot_index == 0:
+            self._snapshot(f"snapshot_{self.snapshot_index:04d}.h5")
+            self.snapshot_index += 1
+        self.last_checkpoint_wall = _time.perf_counter()
+        self.loop_start = _time.perf_counter()
+
+    def _restore(self) -> None:
+        sim = self.sim
+        meta = load_checkpoint(sim, self.checkpoint_path)
+        self.snapshot_index = meta["snapshot_index"]
+        initial = meta["initial_conserved"]
+        self.conservation = ConservationLog(initial | {
+            "momentum": np.array(initial["momentum"]),
+            "angular_momentum": np.array(initial["angular_momentum"])})
+        if self.settle is not None and "settle" in meta:
+            self.settle.restore(meta["settle"])
         if "kinetic_energy_max" in meta:
             sim.kinetic_energy_max = meta["kinetic_energy_max"]
-        log.info("resumed from %s at t = %g s, step %d", checkpoint_path, sim.time, sim.step_count)
-    else:
-        sim.initialise()
+        self.wall_before = float(meta.get("wall_time_s", 0.0))
+        self.segments = int(meta.get("segments", 1)) + 1
+        log.info("resumed from %s at t = %g s, step %d", self.checkpoint_path, sim.time,
+                 sim.step_count)
+
+    def _stop_rule(self, interrupt) -> str | None:
+        """The termination reason if the run must stop before the next step, else None."""
+        sim, stop = self.sim, self.stop
+        if interrupt.raised:
+            return "interrupted"
+        if sim.time >= self.t_end * (1 - 1e-12):
+            return "t_end"
+        if sim.step_count >= stop["max_steps"]:
+            return "max_steps"
+        if ("max_wall_time_s" in stop
+                and _time.perf_counter() - self.wall_start > stop["max_wall_time_s"]):
+            return "max_wall_time"
+        return None
+
+    def _advance(self) -> None:
+        """One step, its checks, and the outputs and stop tests that follow it."""
+        sim, out = self.sim, self.out
+        next_output = self.snapshot_index * self.snapshot_interval if out.get("snapshots") else np.inf
+        target = min(self.t_end, next_output)
+        clipped = sim.time + sim.dt > target
+        self.last_good = (sim.particles.copy(), sim.time, sim.step_count)
+        sim.step(max(target - sim.time, 0.0) if clipped else None)
         sim.check()
-        conservation = ConservationLog(sim.conserved())
-    initial = conservation.initial
-    initial_json = {k: (v.tolist() if isinstance(v, np.ndarray) else v) for k, v in initial.items()}
-    diag_path = os.path.join(outdir, "diagnostics.csv")
-    diag_file = open(diag_path, "a" if resume else "w")
-    if not resume or diag_file.tell() == 0:
-        diag_file.write("time,step,dt,limiter,total_energy,kinetic_energy,internal_energy,"
-                        "potential_energy,energy_error,momentum_error,"
-                        "angular_momentum_error,mass_error\n")
+        if sim.step_count % out["diagnostics_interval_steps"] == 0:
+            self._diagnostics_row()
+        if (out.get("snapshots") and sim.time >= next_output * (1 - 1e-12)
+                and next_output < self.t_end * (1 - 1e-12)):
+            self._snapshot(f"snapshot_{self.snapshot_index:04d}.h5")
+            self.snapshot_index += 1
+        self.termination = self._measured_stop()
+        if self.termination is None:
+            self._checkpoint_if_due()
+        self.progress.update(sim)
 
-    def snapshot(path):
-        write_snapshot(path, sim.particles, sim.time, sim.dim, scene_yaml, sim.materials,
-                       step=sim.step_count)
-        if out.get("xdmf"):
-            _write_xdmf(path, sim.particles.n, sim.dim, list(sim.particles.fields))
+    def _measured_stop(self) -> str | None:
+        """Stop rules that measure the state: settling, kinetic energy at rest."""
+        if self.settle is not None and self.settle.update(self.sim):
+            return f"settled: {self.settle.reason}"
+        threshold = self.stop.get("kinetic_energy_threshold")
+        if threshold is not None:
+            from sph.settling import kinetic_energy_at_rest
+            if kinetic_energy_at_rest(self.sim, threshold):
+                return "at_rest"
+        return None
 
-    def diagnostics_row():
-        row = conservation.record(sim.time, sim.step_count, sim.conserved())
-        diag_file.write(f"{row['time']:.10g},{row['step']},{sim.dt:.6g},{sim.limiter},"
-                        f"{row['total_energy']:.12g},{row['kinetic_energy']:.12g},"
-                        f"{row['internal_energy']:.12g},{row['potential_energy']:.12g},"
-                        f"{row['energy_error']:.6g},{row['momentum_error']:.6g},"
-                        f"{row['angular_momentum_error']:.6g},{row['mass_error']:.6g}\n")
-        diag_file.flush()   # readable while the run goes on
+    # -- outputs ----------------------------------------------------------------------------
+    def _snapshot(self, name: str, particles=None, time=None, step=None) -> None:
+        sim = self.sim
+        path = os.path.join(self.outdir, name)
+        particles = sim.particles if particles is None else particles
+        write_snapshot(path, particles, sim.time if time is None else time, sim.dim,
+                       self.scene_yaml, sim.materials,
+                       step=sim.step_count if step is None else step)
+        if self.out.get("xdmf"):
+            from sph.io.xdmf import write_xdmf
+            write_xdmf(path, particles.n, sim.dim, list(particles.fields))
+
+    def _diagnostics_row(self) -> dict:
+        sim = self.sim
+        row = self.conservation.record(sim.time, sim.step_count, sim.conserved())
+        self.diag_file.write(
+            f"{row['time']:.10g},{row['step']},{sim.dt:.6g},{sim.limiter},"
+            f"{row['total_energy']:.12g},{row['kinetic_energy']:.12g},"
+            f"{row['internal_energy']:.12g},{row['potential_energy']:.12g},"
+            f"{row['energy_error']:.6g},{row['momentum_error']:.6g},"
+            f"{row['angular_momentum_error']:.6g},{row['mass_error']:.6g}\n")
+        self.diag_file.flush()   # readable while the run goes on
         return row
 
-    if out.get("snapshots") and snapshot_index == 0:
-        snapshot(os.path.join(outdir, f"snapshot_{snapshot_index:04d}.h5"))
-        snapshot_index += 1
-    progress = Progress(t_end)
-    termination = "t_end"
-    last_good = None
-    last_checkpoint_wall = _time.perf_counter()
-    steps_at_start = sim.step_count
-    loop_start = _time.perf_counter()
-    try:
-        while True:
-            if sim.time >= t_end * (1 - 1e-12):
-                termination = "t_end"
-                break
-            if sim.step_count >= stop["max_steps"]:
-                termination = "max_steps"
-                break
-            if "max_wall_time_s" in stop and _time.perf_counter() - wall_start > stop["max_wall_time_s"]:
-                termination = "max_wall_time"
-                break
-            next_output = snapshot_index * snapshot_interval if out.get("snapshots") else np.inf
-            target = min(t_end, next_output)
-            dt = sim.dt
-            clipped = False
-            if sim.time + dt > target:
-                dt = max(target - sim.time, 0.0)
-                clipped = True
-            last_good = sim.particles.copy()
-            sim.step(dt if clipped else None)
-            sim.check()
-            if sim.step_count % out["diagnostics_interval_steps"] == 0:
-                diagnostics_row()
-            if out.get("snapshots") and sim.time >= next_output * (1 - 1e-12) and next_output < t_end * (1 - 1e-12):
-                snapshot(os.path.join(outdir, f"snapshot_{snapshot_index:04d}.h5"))
-                snapshot_index += 1
-            if settle is not None and settle.update(sim):
-                termination = f"settled: {settle.reason}"
-                break
-            if stop.get("kinetic_energy_threshold") is not None:
-                from sph.settling import kinetic_energy_at_rest
-                if kinetic_energy_at_rest(sim, stop["kinetic_energy_threshold"]):
-                    termination = "at_rest"
-                    break
-            due_steps = sim.step_count % out["checkpoint_interval_steps"] == 0
-            due_wall = ("checkpoint_interval_s" in out and
-                        _time.perf_counter() - last_checkpoint_wall > out["checkpoint_interval_s"])
-            if due_steps or due_wall:
-                extra = {"snapshot_index": snapshot_index, "initial_conserved": initial_json}
-                if settle is not None:
-                    extra["settle"] = settle.state()
-                if hasattr(sim, "kinetic_energy_max"):
-                    extra["kinetic_energy_max"] = sim.kinetic_energy_max
-                save_checkpoint(sim, checkpoint_path, extra)
-                last_checkpoint_wall = _time.perf_counter()
-            progress.update(sim)
-    except (NumericalInstability, NeighbourOverflow) as exc:
+    def _checkpoint_if_due(self, force: bool = False) -> None:
+        sim, out = self.sim, self.out
+        due_steps = sim.step_count % out["checkpoint_interval_steps"] == 0
+        due_wall = ("checkpoint_interval_s" in out and _time.perf_counter()
+                    - self.last_checkpoint_wall > out["checkpoint_interval_s"])
+        if not (force or due_steps or due_wall):
+            return
+        extra = {"snapshot_index": self.snapshot_index, "initial_conserved": self.initial_json,
+                 "fingerprint": self.fingerprint, "segments": self.segments,
+                 "wall_time_s": self.wall_before + _time.perf_counter() - self.wall_start}
+        if self.settle is not None:
+            extra["settle"] = self.settle.state()
+        if hasattr(sim, "kinetic_energy_max"):
+            extra["kinetic_energy_max"] = sim.kinetic_energy_max
+        save_checkpoint(sim, self.checkpoint_path, extra)
+        self.last_checkpoint_wall = _time.perf_counter()
+
+    def _record_instability(self, exc) -> None:
+        sim = self.sim
         if isinstance(exc, NeighbourOverflow):
             p = sim.particles
             i = exc.particle
             exc = NumericalInstability(
                 "neighbour overflow", i, int(p.id[i]), p.position[i],
                 sim.materials.names[int(p.material_id[i])], "neighbour count", exc.count,
-                sim.step_count, sim.time, detail=f"limit {exc.limit}")
-        termination = exc.summary_text
+                sim.step_count, sim.time,
+                detail=f"limit smoothing.max_neighbours = {exc.limit}")
+        self.termination = exc.summary_text
         log.error("%s", exc)
-        if last_good is not None:
-            write_snapshot(os.path.join(outdir, "last_good.h5"), last_good, sim.time - sim.dt,
-                           sim.dim, scene_yaml, sim.materials, step=sim.step_count - 1)
-    progress.close()
-    loop_seconds = _time.perf_counter() - loop_start
-    final_row = diagnostics_row()
-    diag_file.close()
-    stable = not termination.startswith("unstable")
-    if stable:
-        snapshot(os.path.join(outdir, "final.h5"))
-    steps_run = sim.step_count - steps_at_start
-    wall = _time.perf_counter() - wall_start
+        if self.last_good is not None:
+            particles, time, step = self.last_good
+            self._snapshot("last_good.h5", particles, time, step)
+
+    def _finish(self) -> dict:
+        sim = self.sim
+        loop_seconds = _time.perf_counter() - getattr(self, "loop_start", self.wall_start)
+        final_row = self._diagnostics_row() if self.conservation is not None else None
+        if self.diag_file is not None:
+            self.diag_file.close()
+        if self.termination == "interrupted":
+            self._checkpoint_if_due(force=True)
+            log.warning("interrupted at t = %g s, step %d: checkpoint written; continue with "
+                        "`sph run --resume %s`", sim.time, sim.step_count, self.outdir)
+        elif not self.termination.startswith("unstable"):
+            self._snapshot("final.h5")
+        wall_segment = _time.perf_counter() - self.wall_start
+        steps_run = sim.step_count - (self.steps_at_start or sim.step_count)
+        summary = build_summary(self.scene, sim, self.termination, final_row, timing={
+            "wall_time_s": self.wall_before + wall_segment,
+            "wall_time_this_segment_s": wall_segment, "segments": self.segments,
+            "particle_steps_per_s": sim.particles.n * steps_run / max(loop_seconds, 1e-12),
+            "model_time_per_wall_s": sim.time / max(self.wall_before + wall_segment, 1e-12)})
+        if self.settle is not None:
+            summary["settling"] = self.settle.report()
+        tmp = os.path.join(self.outdir, "summary.json.tmp")
+        with open(tmp, "w") as f:
+            json.dump(summary, f, indent=2, default=float)
+        os.replace(tmp, os.path.join(self.outdir, "summary.json"))
+        return summary
+
+
+def build_summary(scene: dict, sim, termination: str, final_row: dict | None,
+                  timing: dict) -> dict:
+    """What happened in a run: counts, conservation errors, wall time, why it stopped.
+
+    ``timing`` carries the wall times and rates; for a resumed run ``wall_time_s`` and
+    ``model_time_per_wall_s`` are totals over all segments, ``particle_steps_per_s`` and
+    ``pair_interactions_per_s`` are those of the last segment (``rates_of``).
+    """
+    import numba
+    errors = {k: (final_row[k] if final_row is not None else None) for k in (
+        "energy_error", "momentum_error", "angular_momentum_error", "mass_error")}
     summary = {
-        "scene": scene["name"],
-        "n_particles": sim.particles.n,
-        "dim": sim.dim,
-        "steps": sim.step_count,
-        "t_end": sim.time,
-        "wall_time_s": wall,
-        "termination": termination,
-        "energy_error": final_row["energy_error"],
-        "momentum_error": final_row["momentum_error"],
-        "angular_momentum_error": final_row["angular_momentum_error"],
-        "mass_error": final_row["mass_error"],
+        "scene": scene["name"], "n_particles": sim.particles.n, "dim": sim.dim,
+        "steps": sim.step_count, "t_end": sim.time, "termination": termination,
+        **timing, **errors,
+        "rates_of": "last segment" if timing.get("segments", 1) > 1 else "whole run",
         "pair_interactions": sim.pair_interactions,
         "pair_interactions_per_s": sim.pair_interactions / max(sim.sph_seconds, 1e-12),
-        "particle_steps_per_s": sim.particles.n * steps_run / max(loop_seconds, 1e-12),
-        "model_time_per_wall_s": sim.time / max(wall, 1e-12),
         "sph_seconds": sim.sph_seconds,
         "process_seconds": dict(sim.process_seconds),
-        "mean_neighbours": float(sim.pair_count.mean()),
+        "mean_neighbours": float(sim.pair_count.mean()) if sim.pair_count.size else 0.0,
         "neighbour_builds": int(sim.neighbours.builds),
         "neighbour_repairs": int(sim.neighbours.repairs),
         "expected_neighbours": sim.expected_neighbours,
@@ -379,8 +451,4 @@ def _run_scene(scene: dict, outdir: str, resume: bool) -> dict:
             summary.update(proc.summary(sim))
     if hasattr(sim, "scene_summary"):
         summary.update(sim.scene_summary)
-    if settle is not None:
-        summary["settling"] = settle.report()
-    with open(os.path.join(outdir, "summary.json"), "w") as f:
-        json.dump(summary, f, indent=2, default=float)
     return summary

@@ -158,10 +158,51 @@ def validate_scene(scene: dict) -> None:
             "type", "enum", "minimum", "exclusiveMinimum", "maximum", "pattern")}
         raise SceneError(f"scene key {where}: value {e.instance!r} is invalid: {e.message}"
                          f" (expected {expected})")
+    _check_finite(scene)
     smoothing = scene.get("smoothing", {})
     if "h_max" in smoothing and smoothing["h_max"] <= smoothing.get("h_min", 0.0):
         raise SceneError(f"scene key smoothing.h_max: value {smoothing['h_max']!r} must exceed "
                          f"smoothing.h_min = {smoothing.get('h_min', 0.0)!r}")
+
+
+#: the only scene keys where infinity is meaningful ("no limit"); NaN is never valid
+INFINITE_ALLOWED = {("smoothing", "h_max"), ("time", "dt_max"), ("stop", "max_wall_time_s")}
+
+
+def _check_finite(node, path=()) -> None:
+    """Every number a user gives must be finite (YAML's .nan/.inf, or 1e400, which YAML
+    reads as inf): a NaN density or an infinite t_end would otherwise reach the compute."""
+    if isinstance(node, dict):
+        for key, value in node.items():
+            _check_finite(value, path + (key,))
+    elif isinstance(node, list):
+        for index, value in enumerate(node):
+            _check_finite(value, path + (index,))
+    elif isinstance(node, float) and not math.isfinite(node):
+        if math.isinf(node) and node > 0 and tuple(path) in INFINITE_ALLOWED:
+            return
+        raise SceneError(f"scene key {_format_path(path)}: value {node!r} is not a finite "
+                         f"number" + (" (a number beyond 1.8e308 reads as inf)"
+                                      if math.isinf(node) else ""))
+
+
+def _check_initial_conditions_file(scene: dict) -> None:
+    """An ``initial_conditions`` file is read and checked now, before any compute."""
+    from sph.io.snapshot import read_snapshot
+    from sph.errors import InputFileError
+    ic = scene["initial_conditions"]
+    try:
+        particles, attrs = read_snapshot(ic)
+    except InputFileError as exc:
+        raise SceneError(f"scene key initial_conditions: {exc}") from None
+    if int(attrs["dim"]) != scene["dim"]:
+        raise SceneError(f"scene key initial_conditions: {ic} has dim = {attrs['dim']}, "
+                         f"the scene has dim = {scene['dim']}")
+    n_materials = len(scene["materials"])
+    if int(particles.material_id.max()) >= n_materials or int(particles.material_id.min()) < 0:
+        raise SceneError(f"scene key initial_conditions: {ic} uses material_id "
+                         f"{int(particles.material_id.min())}-{int(particles.material_id.max())}"
+                         f" but the scene defines {n_materials} material(s)")
 
 
 def resolve_material_record(name: str, spec: dict) -> dict:
@@ -243,6 +284,7 @@ def load_scene(source: str | dict, overrides: list[str] | None = None) -> dict:
     for text in overrides or []:
         path, value = parse_assignment(text)
         apply_override(scene, path, value)
+    _check_finite(scene)           # before a generator derives anything from the values
     _configure_from_generator(scene)
     _merge_defaults(scene, DEFAULTS)
     validate_scene(scene)
@@ -253,6 +295,8 @@ def load_scene(source: str | dict, overrides: list[str] | None = None) -> dict:
     if isinstance(scene["initial_conditions"], str) and not os.path.exists(scene["initial_conditions"]):
         raise SceneError(f"scene key initial_conditions: file {scene['initial_conditions']!r} "
                          f"does not exist")
+    if isinstance(scene["initial_conditions"], str):
+        _check_initial_conditions_file(scene)
     if isinstance(scene["initial_conditions"], dict):
         from sph.setup.generators import check_generator, get_generator, resolved_parameters
         check_generator(scene)

@@ -197,6 +197,16 @@ class SettlingMonitor:
         self.reason = state["reason"]
         self.settled_at = state["settled_at"]
 
+    def progress_text(self) -> str:
+        """One line for the progress display: how far the settling test is from passing."""
+        if not self.history:
+            if self.window is None or not math.isfinite(self.window or math.inf):
+                return f"settling: first check after t = {self.t_min:.4g} s"
+            return f"settling: first check at t ~ {self.t_min + self.window:.4g} s"
+        last = self.history[-1]
+        return (f"settling: dv {last['velocity_change']:.2g}/{self.velocity_tolerance:g}, "
+                f"dD {last['damage_change']:.2g}/{self.damage_tolerance:g}")
+
     def report(self) -> dict:
         return {"window_s": self.window, "crossing_time_s": self.crossing_time,
                 "window_crossing_times": self.settings["window_crossing_times"],

@@ -219,7 +219,7 @@ class Simulation:
     def choose_time_step(self) -> None:
         p = self.particles
         dt, which, particle = hydro_time_step(p.smoothing_length, self.signal_speed,
-                                              p.sound_speed, self.acceleration,
+                                              p.sound_speed, p.velocity, self.acceleration,
                                               p.specific_internal_energy,
                                               self.energy_rate, self.courant,
                                               self.accel_factor, self.energy_factor)

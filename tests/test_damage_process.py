@@ -239,7 +239,7 @@ def test_rod_fragment_count_grows_with_strain_rate(rod_runs):
 
 
 def test_resume_reproduces_damage_exactly(tmp_path):
-    from sph.run import load_checkpoint
+    from sph.checkpoint import load_checkpoint
     base = ["initial_conditions.parameters.n_along=80", "stop.t_end=3.0e-6",
             "output.checkpoint_interval_steps=40", "initial_conditions.parameters.strain_rate=300"]
     full = tmp_path / "full"

@@ -224,5 +224,6 @@ def test_plot_cross_section(runs, tmp_path):
                                   str(tmp_path / f"{field}.png"), slab=None)
         with open(path, "rb") as f:
             assert f.read(8) == b"\x89PNG\r\n\x1a\n"
-    with pytest.raises(KeyError, match="unknown field"):
+    from sph.errors import InputFileError
+    with pytest.raises(InputFileError, match="unknown field"):
         plot_cross_section(os.path.join(out, "final.h5"), "colour", str(tmp_path / "x.png"))

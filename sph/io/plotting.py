@@ -20,6 +20,8 @@ import os
 
 import numpy as np
 
+from sph.errors import InputFileError
+
 #: field -> (label, unit, colour map, fixed range or None)
 STYLES = {
     "damage": ("damage D", "1", "inferno", (0.0, 1.0)),
@@ -53,8 +55,8 @@ def field_values(particles, field: str) -> np.ndarray:
     from sph.particles import OPTIONAL_DEFAULTS
     if field in OPTIONAL_DEFAULTS:
         return np.full(particles.n, float(OPTIONAL_DEFAULTS[field]))
-    raise KeyError(f"sph plot: unknown field {field!r}; the snapshot has "
-                   f"{sorted(particles.fields)} (and velocity, porosity)")
+    raise InputFileError(f"unknown field {field!r}; the snapshot has "
+                         f"{sorted(particles.fields)} (and velocity, porosity)")
 
 
 def plot_cross_section(file: str, field: str = "density", output: str | None = None,
@@ -70,6 +72,9 @@ def plot_cross_section(file: str, field: str = "density", output: str | None = N
     values = field_values(particles, field)
     if output is None:
         output = os.path.splitext(file)[0] + f"_{field}.png"
+    folder = os.path.dirname(os.path.abspath(output))
+    if not os.path.isdir(folder):
+        raise InputFileError(f"output {output}: the folder {folder} does not exist")
     label, unit, cmap, fixed = STYLES.get(field, (field, "", "viridis", None))
     x = particles.position
     h = particles.smoothing_length

@@ -110,6 +110,13 @@ DEFAULTS = {"target_radius": 1.0e4, "projectile_radius": None, "Q_R": None, "spe
             "separation": 2.0, "t_end_crossing_times": 40.0}
 
 
+#: fastest impact speed accepted (m/s). Asteroid collisions in the main belt are ~5 km/s and
+#: cometary ones reach ~70 km/s; at 100 km/s the projectile carries v^2/2 = 5e9 J/kg, ~270
+#: times the complete-vaporisation energy of basalt (E_cv = 1.82e7 J/kg, docs/references.md):
+#: the physics of the code (Tillotson, no radiation or ionisation) no longer applies.
+MAX_IMPACT_SPEED = 1.0e5
+
+
 def _error(key, value, expected):
     from sph.errors import SceneError
     raise SceneError(f"scene key impact.{key}: value {value!r} is invalid: {expected}")
@@ -126,6 +133,15 @@ def _validated(params: dict) -> dict:
     if params.get("projectile_radius") is not None and params.get("Q_R") is not None:
         _error("Q_R", params["Q_R"], "give impact.projectile_radius or impact.Q_R, not both "
                "(set the other to null)")
+    for key in ("target_radius", "projectile_radius", "Q_R", "speed", "angle_deg"):
+        value = params.get(key)
+        if isinstance(value, float) and not math.isfinite(value):
+            _error(key, value, "a finite number")
+    if "speed" in params and params["speed"] > MAX_IMPACT_SPEED:
+        _error("speed", params["speed"], f"at most {MAX_IMPACT_SPEED:g} m/s: above it the "
+               f"collision vaporises and ionises the bodies, which the Tillotson EOS (fit to "
+               f"shock data of rock below ~TPa) and the scheme (no radiation, no ionisation) do "
+               f"not model; the extreme-case suite checks stability up to 20 km/s")
     return params
 
 
