@@ -107,9 +107,12 @@ def _cmd_inspect(args) -> int:
 
 
 def _cmd_plot(args) -> int:
-    from sph.io.plotting import plot_cross_section
+    from sph.io.plotting import plot_cross_section, plot_ejecta_speeds
     try:
-        path = plot_cross_section(args.file, args.field, args.output, slab=args.slab)
+        if args.ejecta:
+            path = plot_ejecta_speeds(args.file, args.output)
+        else:
+            path = plot_cross_section(args.file, args.field, args.output, slab=args.slab)
     except InputFileError as exc:
         return _fail("plot", exc)
     print(path)
@@ -141,6 +144,9 @@ def build_parser() -> argparse.ArgumentParser:
     plot.add_argument("-o", "--output", default=None)
     plot.add_argument("--slab", type=float, default=None,
                       help="half-thickness of the slab around z = 0 (m; default 1.5 h)")
+    plot.add_argument("--ejecta", action="store_true",
+                      help="FILE is an impact's summary.json (or run directory): plot the "
+                           "ejecta speed distribution")
     plot.set_defaults(func=_cmd_plot)
     return parser
 

@@ -107,6 +107,10 @@ def build_simulation(scene: dict, particles=None) -> Simulation:
         module = get_generator(ic["generator"])
         if hasattr(module, "summary"):
             sim.scene_summary = module.summary(resolved_parameters(scene), scene, materials)
+        if hasattr(module, "outcome_summary"):
+            # measured on the end state when the summary is written
+            params = resolved_parameters(scene)
+            sim.outcome_summary = lambda s: module.outcome_summary(params, scene, s)
     sim.expected_neighbours = expected_neighbours(kernel, scene["dim"], eta)
     return sim
 
@@ -451,4 +455,6 @@ def build_summary(scene: dict, sim, termination: str, final_row: dict | None,
             summary.update(proc.summary(sim))
     if hasattr(sim, "scene_summary"):
         summary.update(sim.scene_summary)
+    if hasattr(sim, "outcome_summary") and not termination.startswith("unstable"):
+        summary.update(sim.outcome_summary(sim))
     return summary

@@ -125,4 +125,44 @@ def plot_cross_section(file: str, field: str = "density", output: str | None = N
     return output
 
 
-__all__ = ["plot_cross_section", "field_values"]
+def plot_ejecta_speeds(summary_path: str, output: str | None = None) -> str:
+    """Cumulative ejecta mass M(> v) / M_tot against speed (centre-of-mass frame) from the
+    ``outcome`` record of an impact's summary.json (sph.analysis.impact_outcome)."""
+    import json
+
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+    if os.path.isdir(summary_path):
+        summary_path = os.path.join(summary_path, "summary.json")
+    try:
+        with open(summary_path) as f:
+            summary = json.load(f)
+    except (OSError, ValueError) as exc:
+        raise InputFileError(f"summary {summary_path}: not readable ({exc})") from None
+    ejecta = summary.get("outcome", {}).get("ejecta", {})
+    if "cumulative_speed" not in ejecta:
+        raise InputFileError(f"summary {summary_path}: no ejecta speed distribution (not an "
+                             f"impact run, or fewer than 2 particles above the escape speed)")
+    if output is None:
+        output = os.path.join(os.path.dirname(summary_path), "ejecta_speeds.png")
+    folder = os.path.dirname(os.path.abspath(output))
+    if not os.path.isdir(folder):
+        raise InputFileError(f"output {output}: the folder {folder} does not exist")
+    M_tot = summary["impact"]["M_tot"]
+    fig = Figure(figsize=(6.0, 4.2), dpi=120)
+    FigureCanvasAgg(fig)
+    ax = fig.add_subplot(1, 1, 1)
+    ax.loglog(ejecta["cumulative_speed"], np.array(ejecta["cumulative_mass_above"]) / M_tot,
+              drawstyle="steps-post")
+    ax.axvline(summary["outcome"]["escape_speed"], ls=":", color="k", label="two-body v_esc")
+    ax.set_xlabel("speed in the centre-of-mass frame [m/s]")
+    ax.set_ylabel("M(> v) / M_tot")
+    ax.set_title(f"{summary.get('scene', '')}: ejecta at t = {summary.get('t_end', 0):.4g} s",
+                 fontsize=9)
+    ax.legend(loc="lower left", fontsize=8)
+    fig.tight_layout()
+    fig.savefig(output)
+    return output
+
+
+__all__ = ["plot_cross_section", "field_values", "plot_ejecta_speeds"]

@@ -29,7 +29,9 @@ TABLE_COLUMNS = [
     "target_type", "R_t", "n_target", "Q_R_requested", "Q_R", "Q", "R_C1", "M_tot",
     "M_lr_over_M_tot", "M_lr_over_M_tot_energy_balance", "relative_difference",
     "n_particles", "sph_steps", "sph_t_end", "sph_wall_time_s", "termination", "energy_error",
-    "momentum_error", "n_bodies", "n_dropped", "reacc_t_end", "reacc_wall_time_s", "run_dir",
+    "momentum_error", "projectile_ke_fraction", "escape_speed", "target_mass_above_escape",
+    "ejecta_mass_fraction", "ejecta_speed_median", "n_bodies", "n_dropped", "reacc_t_end",
+    "reacc_wall_time_s", "run_dir",
 ]
 
 
@@ -46,6 +48,7 @@ def read_run(run_dir):
     handoff = _load(run_dir / "handoff" / "handoff.json")
     remnant = _load(run_dir / "reacc" / "remnant.json")
     impact = summary.get("impact", {})
+    outcome = summary.get("outcome", {})
     eb = handoff.get("energy_balance", {})
     M_tot = handoff.get("M_tot")
     row = {
@@ -75,6 +78,13 @@ def read_run(run_dir):
         "termination": summary.get("termination"),
         "energy_error": summary.get("energy_error"),
         "momentum_error": summary.get("momentum_error"),
+        # the impact's outcome on the SPH end state (sph.analysis.impact_outcome)
+        "projectile_ke_fraction": outcome.get("projectile_kinetic_energy_fraction"),
+        "escape_speed": outcome.get("escape_speed"),
+        "target_mass_above_escape": outcome.get("target_mass_fraction_above_escape"),
+        "ejecta_mass_fraction": outcome.get("ejecta", {}).get("mass_fraction"),
+        "ejecta_speed_median": (outcome.get("ejecta", {}).get("speed_quantiles_10_50_90")
+                                or [None, None, None])[1],
         "n_bodies": remnant.get("n_bodies", handoff.get("n_bodies")),
         "n_dropped": handoff.get("n_dropped"),
         "reacc_t_end": remnant.get("t_end"),

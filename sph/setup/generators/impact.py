@@ -341,3 +341,19 @@ def summary(params, scene, materials):
         "crossing_time": crossing,
         "impact": impact,
     }
+
+
+def outcome_summary(params, scene, sim):
+    """The ``outcome`` record of the end state (sph.analysis.impact_outcome), for summary.json."""
+    from sph.analysis.impact_outcome import impact_outcome
+    from sph.setup.generators.self_gravitating_body import bulk_reference_density
+    rho_t, _ = bulk_reference_density(sim.materials, 0)
+    rho_p, _ = bulk_reference_density(sim.materials, 1)
+    geo = geometry(params, rho_t, rho_p)
+    p = sim.particles
+    target, projectile = p.material_id == 0, p.material_id == 1
+    return {"outcome": impact_outcome(
+        p.mass, p.velocity, p.material_id, G=float(scene["gravity"]["G"]),
+        M_t=float(p.mass[target].sum()), m_p=float(p.mass[projectile].sum()), R_t=geo["R_t"],
+        R_p=geo["R_p"], impact_speed=float(params["speed"]))}
+
