@@ -278,6 +278,22 @@ def _r_c1_at(rows, Q_star):
     return None
 
 
+#: SPH terminations whose end state is a collision's outcome (the run reached its stop time
+#: or the settling criterion); a run stopped by a wall-time or step cap, an interrupt or
+#: numerical trouble ended before the outcome and must not enter a Q*_RD estimate (seen: a
+#: run capped by max_wall_time before contact read as an intact target, M_lr/M_tot = 0.99)
+FINAL_TERMINATIONS = ("settled", "t_end", "at_rest")
+
+
+def outcome_is_final(row) -> bool:
+    """True if a run's SPH stage ended on a stop rule that makes its state an outcome (rows
+    without a ``termination`` -- synthetic or older tables -- count as final)."""
+    termination = row.get("termination")
+    if termination is None:
+        return True
+    return str(termination).split(":")[0].strip() in FINAL_TERMINATIONS
+
+
 def analyse_outcomes(rows, method="interpolate", measure="nbody", n_new=1, Q_max=None):
     """Q*_RD for every (target type, radius) of an outcome table.
 
@@ -289,9 +305,14 @@ def analyse_outcomes(rows, method="interpolate", measure="nbody", n_new=1, Q_max
     """
     if measure not in MEASURES:
         raise ValueError(f"measure: unknown value {measure!r}; expected one of {list(MEASURES)}")
-    groups = {}
+    groups, excluded = {}, {}
     for row in rows:
-        groups.setdefault((str(row["target_type"]), float(row["R_t"])), []).append(row)
+        key = (str(row["target_type"]), float(row["R_t"]))
+        if outcome_is_final(row):
+            groups.setdefault(key, []).append(row)
+        else:
+            excluded.setdefault(key, []).append(row)
+            groups.setdefault(key, [])
     out = {}
     for (target_type, R_t), group in sorted(groups.items()):
         per_measure = {}
@@ -339,6 +360,13 @@ def analyse_outcomes(rows, method="interpolate", measure="nbody", n_new=1, Q_max
                                            [r[MEASURES[measure]] for r in refine_rows],
                                            n_new=n_new, Q_max=Q_max),
         }
+        dropped = excluded.get((target_type, R_t), [])
+        if dropped:
+            result["excluded_runs"] = [{"Q_R": r.get("Q_R"), "resolution": r.get("resolution"),
+                                        "termination": r.get("termination")} for r in dropped]
+            result["error_budget"]["notes"] = list(result["error_budget"]["notes"]) + [
+                f"{len(dropped)} run(s) excluded: stopped before the outcome was final "
+                f"({', '.join(sorted({str(r.get('termination')).split(':')[0] for r in dropped}))})"]
         if Q_star is not None and per_measure[other][2]["Q_RD_star"] is not None:
             result[other]["log10_ratio_to_" + measure] = (
                 math.log10(per_measure[other][2]["Q_RD_star"]) - math.log10(Q_star))

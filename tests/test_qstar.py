@@ -173,3 +173,25 @@ def test_benz_asphaug_fit_gravity_only_and_too_few_points():
 def test_unknown_method_is_rejected_with_the_key():
     with pytest.raises(ValueError, match="method"):
         qstar.estimate_qstar([1.0, 2.0], [0.6, 0.4], method="spline")
+
+
+def test_runs_stopped_before_their_outcome_are_excluded():
+    # a run capped by max_wall_time before contact reads as an intact target (M_lr = 1): if it
+    # entered the series it would move the crossing; excluded, the estimate is that of the
+    # clean series exactly (the same rows without it), and a note says what was dropped
+    rho, v = 1300.0, 3000.0
+    M_t = float(sl.sphere_mass(1.0e4, rho))
+    Q, f = series(500.0, n=5)
+    base = dict(target_type="hydro", R_t=1e4, resolution=300, M_t=M_t, speed=v)
+    rows = [dict(base, Q_R=q, M_lr_over_M_tot=x, M_lr_over_M_tot_energy_balance=x,
+                 termination="settled: over the window ...") for q, x in zip(Q, f)]
+    clean = qstar.analyse_outcomes(rows)["hydro"][0]
+    capped = dict(base, Q_R=float(Q[3]) * 1.01, M_lr_over_M_tot=0.99,
+                  M_lr_over_M_tot_energy_balance=0.99, termination="max_wall_time")
+    out = qstar.analyse_outcomes(rows + [capped])["hydro"][0]
+    assert out["Q_RD_star"] == clean["Q_RD_star"]
+    assert out["excluded_runs"][0]["termination"] == "max_wall_time"
+    assert any("1 run(s) excluded" in n for n in out["error_budget"]["notes"])
+    # a (type, radius) with only unfinished runs has no estimate, and says why
+    only = qstar.analyse_outcomes([dict(capped, R_t=2e4)])["hydro"][0]
+    assert only["Q_RD_star"] is None and only["excluded_runs"]

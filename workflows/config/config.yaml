@@ -1,11 +1,12 @@
-# Default grid: a smoke-scale Q*_RD study that finishes in <= 30 minutes on 2 cores.
+# Default grid: a smoke-scale Q*_RD study that finishes in a few minutes on 2 cores.
 #
-# 2 target types x 1 radius x 4 energies x 1 resolution = 8 collisions at n_target = 300
-# target particles (about 4 particles across a radius). At this resolution the numbers are a
-# test of the machinery, not a measurement: with a single resolution the error bars carry the
-# bracketing half-width only (no resolution term), and a 300-particle target resolves
-# neither the shock nor the fragments. For a study use config/full.yaml (>= 2 resolutions).
-# SI units throughout.
+# 2 target types x 1 radius x 4 energies x 2 resolutions = 16 collisions at n_target = 300
+# and 800 target particles (about 4 and 6 particles across a radius). Two resolutions give
+# every Q*_RD a resolution term in its error budget (qstar.json: the log10 difference between
+# the two, added in quadrature to the bracketing half-width). At these resolutions the
+# numbers are a test of the machinery and a lower bound on the resolution error, not a
+# measurement: such targets resolve neither the shock nor the fragments. For a study use
+# config/full.yaml. SI units throughout.
 
 impact:
   speed: 3000.0        # m/s (Jutzi 2015 sec. 3.2)
@@ -13,7 +14,7 @@ impact:
 
 target_types: [hydro, friction]
 radii: [10000.0]       # target radius R_t, m
-resolutions: [300]     # impact.n_target
+resolutions: [300, 800]   # impact.n_target
 
 energies:
   n: 4                 # energies per (type, radius), spread evenly in log Q_R ...
@@ -34,9 +35,10 @@ fit:
 sph:
   scene: impact
   set:
-    # cap each SPH run so the default job keeps to its time budget; a run that hits the cap
-    # says so in its termination reason (results/runs.tsv)
-    stop.max_wall_time_s: 240
+    # a safety cap on each SPH run (on an idle 2-core machine each takes < 1 min; on a loaded
+    # one 240 s was seen to stop runs before contact). A capped run says so in its termination
+    # (results/runs.tsv) and is excluded from the Q*_RD estimate (qstar.json: excluded_runs)
+    stop.max_wall_time_s: 1200
 
 handoff:
   args: ""

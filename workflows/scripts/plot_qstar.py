@@ -40,11 +40,11 @@ def target_types(doc):
     return [k for k, v in doc.items() if k not in RESERVED and isinstance(v, list)]
 
 
-def _save(fig, path):
+def _save(fig, path, tight=False):
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     tmp = path.with_name(path.stem + ".tmp" + path.suffix)
-    fig.savefig(tmp, dpi=130)
+    fig.savefig(tmp, dpi=130, bbox_inches="tight" if tight else None)
     plt.close(fig)
     os.replace(tmp, path)
 
@@ -160,10 +160,13 @@ def plot_mlr_vs_qr(doc, path):
                 handles.setdefault(label, handle)
     handles.setdefault("LS2012 universal law at the Q*_RD found",
                        Line2D([], [], color="0.5", lw=0.8))
-    fig.legend(list(handles.values()), list(handles.keys()), loc="lower center",
-               ncol=min(len(handles), 3), fontsize=7, frameon=False)
-    fig.tight_layout(rect=(0, 0.03 + 0.02 * math.ceil(len(handles) / 3), 1, 1))
-    _save(fig, path)
+    fig.tight_layout()
+    # the legend hangs below the axes and the saved picture grows to hold it (bbox "tight"):
+    # a fixed bottom margin cut off its last rows when there were several resolutions
+    fig.legend(list(handles.values()), list(handles.keys()), loc="upper center",
+               bbox_to_anchor=(0.5, 0.0), ncol=min(len(handles), 2), fontsize=7,
+               frameon=False)
+    _save(fig, path, tight=True)
 
 
 def main(argv=None):
