@@ -8,7 +8,7 @@ compression.
 
 Vapour: a particle whose specific internal energy exceeds its material's
 ``vaporisation_energy`` (J/kg; 0 means never) is dropped and counted (the OpenSPH habit,
-numbers.md). Dropped mass and momentum are reported, never silently lost.
+docs/references.md). Dropped mass and momentum are reported, never silently lost.
 
 Intact fragments (optional): particles with damage below ``damage_threshold`` are linked
 friends-of-friends style when |x_i - x_j| < link_factor * (h_i + h_j) / 2; each connected

@@ -11,7 +11,9 @@ def build_parser():
         prog="handoff",
         description="Hand an SPH end state (snapshot schema, SI) to REBOUND: writes "
                     "DIR/handoff.bin, DIR/bodies.h5 and DIR/handoff.json (with the "
-                    "energy-balance largest remnant).")
+                    "energy-balance largest remnant). Exit status: 0 done (a warning on "
+                    "stderr if the snapshot is not its run's final state), 2 invalid input "
+                    "(nothing written), 3 numerical trouble.")
     p.add_argument("snapshot", help="snapshot file (HDF5, dim = 3)")
     p.add_argument("-o", "--output", required=True, help="output directory")
     p.add_argument("--radius-rule", choices=("particle_density", "material_density"),
@@ -39,7 +41,7 @@ def main(argv=None):
     logging.basicConfig(level=logging.WARNING if args.quiet else logging.INFO,
                         format="%(asctime)s %(name)s: %(message)s", stream=sys.stderr)
     from .core import run_handoff
-    from .snapshot import SnapshotError
+    from .errors import NumericalError
     try:
         res = run_handoff(args.snapshot, args.output, radius_rule=args.radius_rule,
                           drop_vapour=not args.keep_vapour, fragments=args.fragments,
@@ -47,8 +49,15 @@ def main(argv=None):
                           link_factor=args.link_factor,
                           min_fragment_particles=args.min_fragment_particles,
                           energy_balance_seed=args.seed, max_iterations=args.max_iterations)
-    except (SnapshotError, ValueError, OSError) as err:
+    except NumericalError as err:
+        print(f"handoff: numerical trouble: {err}", file=sys.stderr)
+        return 3
+    except ValueError as err:       # InputError, SnapshotError: the message names the file
         print(f"handoff: error: {err}", file=sys.stderr)
+        return 2
+    except OSError as err:          # e.g. the output folder cannot be created
+        where = f"{err.filename}: " if err.filename else ""
+        print(f"handoff: error: {where}{err.strerror or err}", file=sys.stderr)
         return 2
     eb = res["energy_balance"]
     print(f"{res['n_bodies']} bodies, {res['n_dropped']} dropped; energy balance: "

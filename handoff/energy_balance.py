@@ -24,7 +24,7 @@ where the true potential of an extended body is finite).
 
 Source potential: each particle is a uniform sphere of radius s_j (its handoff radius),
 phi_j(d) = -G m_j / d for d >= s_j and -G m_j (3 s_j^2 - d^2) / (2 s_j^3) inside
-(numbers.md, "Uniform sphere gravity"), so close pairs carry no singularity.
+(docs/references.md, "Uniform sphere gravity"), so close pairs carry no singularity.
 
 An aggregate of fewer than ``min_particles`` particles (default 2: a seed bound to
 nothing) is reported as M = 0: nothing is bound.

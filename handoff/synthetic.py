@@ -30,7 +30,7 @@ _FIELD_META = {
 }
 
 #: A basalt-like material; vaporisation at the Tillotson incipient vaporisation energy
-#: E_iv = 4.72 MJ/kg and rho0 = 2700 kg/m^3 (Benz & Asphaug 1999; see numbers.md).
+#: E_iv = 4.72 MJ/kg and rho0 = 2700 kg/m^3 (Benz & Asphaug 1999; see docs/references.md).
 BASALT = {"name": "basalt", "rho0": 2700.0, "vaporisation_energy": 4.72e6}
 
 

@@ -11,14 +11,16 @@ error of the chosen opening angle; mergers and bounces conserve it to round-off.
 """
 from __future__ import annotations
 
+import dataclasses
 import json
 import logging
+import os
 from pathlib import Path
 
 import h5py
 import numpy as np
 
-from .run import _arrays, _spin_array, _uids
+from .rebound_state import body_ids, particle_arrays, spin_array
 
 log = logging.getLogger(__name__)
 
@@ -40,19 +42,25 @@ def cumulative_mass_distribution(masses, n_bins=40):
             "mass_greater_equal": m_ge.tolist()}
 
 
-def analyse(sim, meta, resolver, ledger, init, setup, cfg, history, reason, wall, out,
-            labels):
-    """Write remnant.json and remnant_bodies.h5; ``labels`` are the handoff body names."""
-    from handoff.energy_balance import energy_balance
-    G = float(meta["G"])
-    m, r, x, v = _arrays(sim)
-    uids = _uids(sim)
-    S = _spin_array(uids, resolver.spins)
+@dataclasses.dataclass
+class RunOutcome:
+    """What a finished (or stopped) run hands to the report."""
+    sim: object                 # the REBOUND simulation at the end
+    meta: dict                  # handoff.json
+    resolver: object            # collisions.CollisionResolver: counters, spins, merger log
+    ledger: object              # run._Ledger: what was removed, frame changes
+    init: dict                  # totals at the start (mass, momentum, ... and their scales)
+    setup: dict                 # t_dyn, R_ref, R_esc, dt, ... (run.RunConfig resolved)
+    cfg: object                 # run.RunConfig
+    history: list               # (t, M_lr, N) after every check
+    reason: str                 # stop reason: t_end, t_max or plateau
+    wall: float                 # wall time, s (resumed runs: all parts together)
+    labels: list                # handoff body names, row k-1 = body id k
 
-    def label(u):
-        return labels[int(u) - 1] if 0 < int(u) <= len(labels) else None
+
+def _largest_and_bound(m, x, v, G):
+    """Order by mass, M_lr, M_second and the mass bound to the largest body, not merged."""
     order = np.argsort(-m, kind="stable")
-    m_tot = float(meta["M_tot"])
     M_lr = float(m[order[0]]) if m.size else 0.0
     M_second = float(m[order[1]]) if m.size > 1 else 0.0
     bound_unmerged = 0.0
@@ -64,18 +72,24 @@ def analyse(sim, meta, resolver, ledger, init, setup, cfg, history, reason, wall
         d[i] = np.inf
         e = 0.5 * np.einsum("ij,ij->i", dv, dv) - G * (M_lr + m) / d
         bound_unmerged = float(m[e < 0].sum())
-    eb_end = None
+    return order, M_lr, M_second, bound_unmerged
+
+
+def _energy_balance_on_end_state(m, r, x, v, G, m_tot, M_lr):
+    """The handoff's energy balance on the N-body end state (skipped for huge end states)."""
+    from handoff.energy_balance import energy_balance
     if 1 < m.size <= MAX_BODIES_ENERGY_BALANCE:
         res = energy_balance(x, v, m, r, G=G)
-        eb_end = {"M_lr": res.largest.mass, "M_lr_over_M_tot": res.largest.mass / m_tot,
-                  "iterations": res.largest.iterations, "converged": res.largest.converged}
-    elif m.size == 1:
-        eb_end = {"M_lr": M_lr, "M_lr_over_M_tot": M_lr / m_tot, "iterations": 0,
-                  "converged": True}
-    eb = meta["energy_balance"]
-    eb_M = float(eb["M_lr"])
-    rel = (M_lr - eb_M) / eb_M if eb_M > 0 else None
-    # budgets: remaining + escaped + lost against the start
+        return {"M_lr": res.largest.mass, "M_lr_over_M_tot": res.largest.mass / m_tot,
+                "iterations": res.largest.iterations, "converged": res.largest.converged}
+    if m.size == 1:
+        return {"M_lr": M_lr, "M_lr_over_M_tot": M_lr / m_tot, "iterations": 0,
+                "converged": True}
+    return None
+
+
+def _conservation(m, x, v, S, ledger, init, setup, G):
+    """Remaining + escaped + frame changes (+ box losses) against the start."""
     mass_now = float(m.sum())
     p_now = (m[:, None] * v).sum(axis=0)
     L_now = (m[:, None] * np.cross(x, v)).sum(axis=0) + S.sum(axis=0)
@@ -91,8 +105,36 @@ def analyse(sim, meta, resolver, ledger, init, setup, cfg, history, reason, wall
     L_err = np.linalg.norm(L_now + ledger.angular_momentum_escaped
                            + ledger.angular_momentum_frame - init["angular_momentum"]) \
         / (init["angular_momentum_scale"] + init["mass"] * setup["R_ref"] * v_c)
-    hist = np.array(history) if history else np.zeros((0, 3))
-    report = {
+    return {
+        "mass_relative_error": mass_err,
+        "momentum_error_relative": float(p_err),
+        "angular_momentum_error_relative": float(L_err),
+        "scales": "momentum: sum m|v| + M v_c; angular momentum: sum m|x x v| + "
+                  "M R_ref v_c; v_c = sqrt(G M / R_ref)",
+        "note": "remaining + escaped + frame changes (+ lost at the box, mass only) "
+                "against the start; remaining bodies in the remnant's frame (re-centred "
+                "every check, removed.frame_*), escaped ones in the frame they left "
+                "in; angular momentum is orbital plus tracked spins",
+    }
+
+
+def _label(labels, u):
+    return labels[int(u) - 1] if 0 < int(u) <= len(labels) else None
+
+
+def build_report(run: RunOutcome) -> dict:
+    """The remnant.json dictionary of a finished run."""
+    sim, meta, cfg, setup = run.sim, run.meta, run.cfg, run.setup
+    G = float(meta["G"])
+    m, r, x, v = particle_arrays(sim)
+    uids = body_ids(sim)
+    S = spin_array(uids, run.resolver.spins)
+    m_tot = float(meta["M_tot"])
+    order, M_lr, M_second, bound_unmerged = _largest_and_bound(m, x, v, G)
+    eb = meta["energy_balance"]
+    eb_M = float(eb["M_lr"])
+    hist = np.array(run.history) if run.history else np.zeros((0, 3))
+    return {
         "units": {"mass": "kg", "time": "s", "length": "m", "momentum": "kg m/s",
                   "angular_momentum": "kg m^2/s", "energy": "J", "note": "all values SI"},
         "M_lr": M_lr,
@@ -102,59 +144,56 @@ def analyse(sim, meta, resolver, ledger, init, setup, cfg, history, reason, wall
         "M_tot": m_tot,
         "M_tot_note": "total mass of the SPH snapshot (handoff M_tot), vapour included",
         "n_bodies": int(sim.N),
-        "n_bodies_initial": int(init["n_bodies"]),
+        "n_bodies_initial": int(run.init["n_bodies"]),
         "energy_balance_M_lr": eb_M,
         "energy_balance_M_lr_over_M_tot": float(eb["M_lr_over_M_tot"]),
-        "relative_difference": rel,
+        "relative_difference": (M_lr - eb_M) / eb_M if eb_M > 0 else None,
         "relative_difference_definition": "(M_lr - energy_balance_M_lr) / energy_balance_M_lr",
         "M_bound_to_lr_unmerged": bound_unmerged,
-        "energy_balance_on_end_state": eb_end,
-        "largest_bodies": [{"name": label(uids[i]), "body_id": int(uids[i]),
+        "energy_balance_on_end_state": _energy_balance_on_end_state(m, r, x, v, G, m_tot,
+                                                                    M_lr),
+        "largest_bodies": [{"name": _label(run.labels, uids[i]), "body_id": int(uids[i]),
                             "mass": float(m[i]), "radius": float(r[i]),
                             "position": x[i].tolist(), "velocity": v[i].tolist(),
                             "spin": S[i].tolist()} for i in order[:10]],
         "cumulative_mass_distribution": cumulative_mass_distribution(m),
         "t_end": float(sim.t),
         "t_end_over_t_dyn": float((sim.t - setup["t_start"]) / setup["t_dyn"]),
-        "stop_reason": reason,
+        "stop_reason": run.reason,
         "M_lr_history": {"t": hist[:, 0].tolist(), "M_lr": hist[:, 1].tolist(),
                          "n_bodies": hist[:, 2].astype(int).tolist()},
-        "collisions": dict(resolver.state(), policy=resolver.policy,
-                           restitution=resolver.restitution),
-        "removed": ledger.to_dict(),
-        "conservation": {
-            "mass_relative_error": mass_err,
-            "momentum_error_relative": float(p_err),
-            "angular_momentum_error_relative": float(L_err),
-            "scales": "momentum: sum m|v| + M v_c; angular momentum: sum m|x x v| + "
-                      "M R_ref v_c; v_c = sqrt(G M / R_ref)",
-            "note": "remaining + escaped + frame changes (+ lost at the box, mass only) "
-                    "against the start; remaining bodies in the remnant's frame (re-centred "
-                    "every check, removed.frame_*), escaped ones in the frame they left "
-                    "in; angular momentum is orbital plus tracked spins",
-        },
+        "collisions": dict(run.resolver.state(), policy=run.resolver.policy,
+                           restitution=run.resolver.restitution),
+        "removed": run.ledger.to_dict(),
+        "conservation": _conservation(m, x, v, S, run.ledger, run.init, setup, G),
         "setup": dict(setup, opening_angle=cfg.opening_angle, integrator="leapfrog",
                       gravity="tree", collision="tree", G=G,
                       dt_rule=f"dt = {cfg.dt_factor} / sqrt(G rho_max)"
                       if cfg.dt is None else "given"),
         "config": cfg.to_dict(),
+        "handoff_input_state": meta.get("input_state"),
         "steps": int(sim.steps_done),
-        "wall_time_s": wall,
-        "wall_time_per_model_hour_s": wall / max((sim.t - setup["t_start"]) / 3600.0, 1e-300),
+        "wall_time_s": run.wall,
+        "wall_time_per_model_hour_s": run.wall / max((sim.t - setup["t_start"]) / 3600.0,
+                                                     1e-300),
         "files": {"archive": "archive.bin", "bodies": "remnant_bodies.h5",
                   "state": "state.json"},
     }
-    out = Path(out)
-    with open(out / "remnant.json", "w") as f:
-        json.dump(report, f, indent=1)
-    with h5py.File(out / "remnant_bodies.h5", "w") as f:
+
+
+def write_remnant_bodies(path, sim, resolver, labels):
+    """remnant_bodies.h5: the end state's bodies, the merger log and the handoff names."""
+    m, r, x, v = particle_arrays(sim)
+    uids = body_ids(sim)
+    S = spin_array(uids, resolver.spins)
+    with h5py.File(path, "w") as f:
         f.attrs["units"] = "SI"
         f.attrs["t"] = sim.t
         g = f.create_group("bodies")
         f.attrs["body_id"] = "1-based row of the handoff's bodies.h5"
         for key, data, unit in [("body_id", uids, "1"),
-                                ("name", np.array([label(u) or "" for u in uids], dtype="S"),
-                                 "1"),
+                                ("name", np.array([_label(labels, u) or "" for u in uids],
+                                                  dtype="S"), "1"),
                                 ("mass", m, "kg"), ("radius", r, "m"), ("position", x, "m"),
                                 ("velocity", v, "m/s"), ("spin", S, "kg m^2/s")]:
             g.create_dataset(key, data=data).attrs["units"] = unit
@@ -168,6 +207,17 @@ def analyse(sim, meta, resolver, ledger, init, setup, cfg, history, reason, wall
         g.create_dataset("survivor", data=np.array([e[1] for e in ml], dtype=np.int64))
         g.create_dataset("absorbed", data=np.array([e[2] for e in ml], dtype=np.int64))
         f.create_dataset("handoff_names", data=np.array(labels, dtype="S"))
+
+
+def analyse(run: RunOutcome, out):
+    """Write remnant_bodies.h5, then remnant.json (atomically: it marks a finished run)."""
+    out = Path(out)
+    report = build_report(run)
+    write_remnant_bodies(out / "remnant_bodies.h5", run.sim, run.resolver, run.labels)
+    tmp = out / "remnant.json.tmp"
+    with open(tmp, "w") as f:
+        json.dump(report, f, indent=1)
+    os.replace(tmp, out / "remnant.json")
     return report
 
 

@@ -37,11 +37,12 @@ Set-up (all SI; G from the handoff file, CODATA 2018):
 """
 from __future__ import annotations
 
-import ctypes
 import dataclasses
 import json
 import logging
 import math
+import os
+import shutil
 import sys
 import time
 import warnings
@@ -50,7 +51,11 @@ from pathlib import Path
 import h5py
 import numpy as np
 
-from .collisions import CollisionResolver
+from . import remnant
+from .collisions import POLICIES, CollisionResolver
+from .errors import InputError, NumericalError
+from .rebound_state import (body_ids, particle_arrays, remove_particle, set_body_ids,
+                            spin_array)
 
 log = logging.getLogger(__name__)
 
@@ -79,50 +84,31 @@ class RunConfig:
         return dataclasses.asdict(self)
 
 
-def _remove(sim, index):
-    from rebound import clibrebound
-    clibrebound.reb_simulation_remove_particle(ctypes.byref(sim), ctypes.c_int(int(index)),
-                                               ctypes.c_int(0))
-
-
-def _arrays(sim):
-    n = sim.N
-    m = np.zeros(n)
-    r = np.zeros(n)
-    xyz = np.zeros((n, 3))
-    vxyz = np.zeros((n, 3))
-    sim.serialize_particle_data(m=m, r=r, xyz=xyz, vxvyvz=vxyz)
-    return m, r, xyz, vxyz
-
-
-def _uids(sim):
-    """Body ids (1-based rows of bodies.h5) of the particles, in index order."""
-    ps = sim._particles
-    return np.array([ps[i].ap or 0 for i in range(sim.N)], dtype=np.int64)
-
-
-def _set_uids(sim, uids):
-    """Tag every particle with its body id, carried in REBOUND's ``ap`` pointer field.
-
-    ``ap`` is copied with the particle whenever REBOUND reorders its array and is not
-    touched otherwise (no ``free_particle_ap`` is set). It is not stored in REBOUND files
-    (read back as NULL), so the ids travel in our own files, in particle order: row k of
-    bodies.h5 for handoff.bin, ``state.npz`` for the archive. REBOUND names are not used:
-    registering them costs O(N) each (O(N^2) in all) and REBOUND 5.2.2 was seen to return
-    scrambled names from a file.
-    """
-    ps = sim._particles
-    for i, u in enumerate(uids):
-        ps[i].ap = int(u)
-
-
-def _spin_array(uids, spins):
-    out = np.zeros((len(uids), 3))
-    for i, u in enumerate(uids):
-        s = spins.get(int(u))
-        if s is not None:
-            out[i] = s
-    return out
+    def validate(self):
+        """Raise :class:`InputError` naming the first setting that is not a finite number in
+        its range (checked before anything is read or computed)."""
+        rules = {  # name: (lower bound, lower bound allowed, may be None)
+            "opening_angle": (0.0, True, False), "dt": (0.0, False, True),
+            "dt_factor": (0.0, False, False), "t_end": (0.0, False, True),
+            "t_min_factor": (0.0, True, False), "t_max_factor": (0.0, False, False),
+            "plateau_factor": (0.0, False, False), "plateau_tol": (0.0, True, False),
+            "check_factor": (0.0, False, False), "archive_interval": (0.0, False, True),
+            "escape_radius": (0.0, False, True), "escape_factor": (0.0, False, False),
+            "restitution": (0.0, True, False), "softening_factor": (0.0, True, False)}
+        for name, (low, inclusive, optional) in rules.items():
+            value = getattr(self, name)
+            if value is None and optional:
+                continue
+            ok = isinstance(value, (int, float)) and not isinstance(value, bool) \
+                and math.isfinite(value) and (value >= low if inclusive else value > low)
+            if not ok:
+                raise InputError(f"{name} (--{name.replace('_', '-')}) = {value!r}: expected a "
+                                 f"finite number {'>=' if inclusive else '>'} {low:g}")
+        if self.restitution > 1.0:
+            raise InputError(f"restitution (--restitution) = {self.restitution!r}: expected "
+                             "a number in [0, 1]")
+        if self.policy not in POLICIES:
+            raise InputError(f"policy (--policy) = {self.policy!r}: expected one of {POLICIES}")
 
 
 class _Ledger:
@@ -194,31 +180,117 @@ class _Progress:
             sys.stderr.flush()
 
 
-def load_handoff(handoff_dir):
-    """The handoff directory's ``handoff.json``, the REBOUND simulation and the spins."""
+def _read_json(path, what):
+    """A JSON file as a dict, or :class:`InputError` naming the file."""
+    try:
+        with open(path) as f:
+            data = json.load(f)
+    except FileNotFoundError:
+        raise InputError(f"{path}: missing ({what})") from None
+    except OSError as err:
+        raise InputError(f"{path}: cannot read: {err.strerror or err}") from None
+    except ValueError as err:
+        raise InputError(f"{path}: not valid JSON ({err})") from None
+    if not isinstance(data, dict):
+        raise InputError(f"{path}: expected a JSON object ({what})")
+    return data
+
+
+def _check_handoff_meta(path, meta):
+    """The numbers of handoff.json the run uses: present, finite, in range."""
+    for keys, positive in ((("G",), True), (("M_tot",), True),
+                           (("energy_balance", "M_lr"), False),
+                           (("energy_balance", "M_lr_over_M_tot"), False)):
+        value = meta
+        for k in keys:
+            value = value.get(k) if isinstance(value, dict) else None
+        ok = isinstance(value, (int, float)) and not isinstance(value, bool) \
+            and math.isfinite(value) and (value > 0 if positive else value >= 0)
+        if not ok:
+            raise InputError(f"{path}: key {'.'.join(keys)} = {value!r}: expected a finite "
+                             f"number {'> 0' if positive else '>= 0'}")
+    for key in ("simulation", "bodies"):
+        if not isinstance(meta.get("files", {}).get(key), str):
+            raise InputError(f"{path}: key files.{key} missing (expected a file name)")
+
+
+def _read_rebound_file(path):
+    """The REBOUND simulation in ``path``, or :class:`InputError` naming the file."""
     import rebound
+    if not path.is_file():
+        raise InputError(f"{path}: missing (the REBOUND simulation written by `handoff`)")
+    try:
+        with warnings.catch_warnings():
+            # "reset function pointers": configure() sets them; "corrupted": raised below
+            warnings.simplefilter("ignore", RuntimeWarning)
+            return rebound.Simulation(str(path))
+    except RuntimeError as err:
+        raise InputError(f"{path}: not a complete REBOUND simulation file (truncated or not "
+                         f"written by `handoff`; REBOUND says: {err})") from None
+
+
+def _read_body_table(path, n_sim, sim_path):
+    """Names and spins of bodies.h5, checked against the simulation's particle count."""
+    try:
+        with h5py.File(path, "r") as f:
+            for key in ("bodies/name", "bodies/spin"):
+                if key not in f:
+                    raise InputError(f"{path}: dataset {key} missing")
+            names = [bytes(n).decode() for n in f["bodies/name"][()]]
+            spin = np.asarray(f["bodies/spin"][()], dtype=np.float64)
+    except OSError as err:
+        raise InputError(f"{path}: cannot read as HDF5 ({err})") from None
+    if n_sim != len(names):
+        raise InputError(f"{sim_path}: {n_sim} particles, but {path} lists {len(names)} "
+                         "bodies (files from different handoffs?)")
+    if spin.shape != (len(names), 3):
+        raise InputError(f"{path}: dataset bodies/spin has shape {spin.shape}, expected "
+                         f"({len(names)}, 3)")
+    _first_bad(path, "bodies/spin", spin, names, positive=False)
+    return names, spin
+
+
+def _first_bad(path, dataset, values, names, positive):
+    """:class:`InputError` naming the first body whose value is not finite (or not > 0)."""
+    flat = values.reshape(values.shape[0], -1)
+    bad = ~np.isfinite(flat).all(axis=1)
+    if positive:
+        bad |= ~(flat > 0).all(axis=1)
+    if bad.any():
+        k = int(np.flatnonzero(bad)[0])
+        raise InputError(f"{path}: {dataset} of particle {k} (body {names[k]!r}) = "
+                         f"{values[k].tolist()}: expected finite{' and > 0' if positive else ''}")
+
+
+def load_handoff(handoff_dir):
+    """The handoff directory's ``handoff.json``, the REBOUND simulation and the spins.
+
+    Everything is checked before the run starts (:class:`InputError`, naming the file, the
+    dataset and the first bad body): the files exist and are complete, the particle count
+    matches the body table, and every mass, radius, position, velocity and spin is finite
+    (masses and radii > 0).
+    """
     d = Path(handoff_dir)
-    with open(d / "handoff.json") as f:
-        meta = json.load(f)
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", RuntimeWarning)   # "reset function pointers": we do
-        sim = rebound.Simulation(str(d / meta["files"]["simulation"]))
-    spins = {}
-    with h5py.File(d / meta["files"]["bodies"], "r") as f:
-        names = f["bodies/name"][()]
-        spin = f["bodies/spin"][()]
-    if sim.N != len(names):
-        raise ValueError(f"{d}: handoff.bin has {sim.N} particles, bodies.h5 {len(names)}")
-    _set_uids(sim, np.arange(1, sim.N + 1))
-    for k, s in enumerate(spin):
-        if np.any(s != 0.0):
-            spins[k + 1] = tuple(float(c) for c in s)
-    return meta, sim, spins, [bytes(n).decode() for n in names]
+    if not d.is_dir():
+        raise InputError(f"{d}: not a directory (expected the output directory of `handoff`)")
+    meta_path = d / "handoff.json"
+    meta = _read_json(meta_path, "written by `handoff`")
+    _check_handoff_meta(meta_path, meta)
+    sim_path = d / meta["files"]["simulation"]
+    sim = _read_rebound_file(sim_path)
+    names, spin = _read_body_table(d / meta["files"]["bodies"], sim.N, sim_path)
+    m, r, x, v = particle_arrays(sim)
+    for dataset, values, positive in (("mass", m, True), ("radius", r, True),
+                                      ("position", x, False), ("velocity", v, False)):
+        _first_bad(sim_path, dataset, values, names, positive)
+    set_body_ids(sim, np.arange(1, sim.N + 1))
+    spins = {k + 1: tuple(float(c) for c in s) for k, s in enumerate(spin) if np.any(s != 0.0)}
+    return meta, sim, spins, names
 
 
 def _totals(sim, spins):
-    m, r, x, v = _arrays(sim)
-    S = _spin_array(_uids(sim), spins)
+    m, r, x, v = particle_arrays(sim)
+    S = spin_array(body_ids(sim), spins)
     return {"mass": float(m.sum()),
             "momentum": (m[:, None] * v).sum(axis=0),
             "angular_momentum": (m[:, None] * np.cross(x, v)).sum(axis=0) + S.sum(axis=0),
@@ -237,182 +309,313 @@ def configure(sim, cfg: RunConfig, resolver):
     sim.collision_resolve = resolver
 
 
-def reaccumulate(handoff_dir, out_dir, cfg: RunConfig | None = None, resume=False):
-    """Run the N-body stage; writes ``remnant.json`` and friends; returns the report."""
-    from . import remnant as remnant_mod
+#: Files a run writes into its output directory (removed again if a fresh run fails).
+OUTPUT_FILES = ("archive.bin", "state.json", "state.npz", "remnant.json", "remnant_bodies.h5")
+
+
+@dataclasses.dataclass
+class _Run:
+    """The live state of a run: what each chunk changes and ``state.json`` / ``.npz`` keep."""
+    sim: object
+    cfg: RunConfig
+    resolver: CollisionResolver
+    ledger: _Ledger
+    out: Path
+    G: float
+    labels: list
+    setup: dict = dataclasses.field(default_factory=dict)
+    init: dict = dataclasses.field(default_factory=dict)
+    history: list = dataclasses.field(default_factory=list)     # (t, M_lr, N)
+    n_archived: int = 0
+    m_tot: float = 0.0          # M_tot of the SPH snapshot (handoff.json), for progress text
+    wall_before: float = 0.0
+    wall0: float = 0.0
+
+    @property
+    def archive(self):
+        return self.out / "archive.bin"
+
+    def save_state(self):
+        """Append the simulation to the archive; write state.npz and state.json beside it
+        (each replaced atomically, so a killed run leaves the previous one intact)."""
+        sim, resolver = self.sim, self.resolver
+        sim.save_to_file(str(self.archive))
+        keys = list(resolver.spins.keys())
+        ml = resolver.merge_log
+        tmp = self.out / "state.npz.tmp"
+        with open(tmp, "wb") as f:
+            np.savez(f, uids=body_ids(sim),
+                     spin_uids=np.array(keys, dtype=np.int64),
+                     spins=np.array([resolver.spins[k] for k in keys]).reshape(-1, 3),
+                     merge_t=np.array([e[0] for e in ml], dtype=np.float64),
+                     merge_survivor=np.array([e[1] for e in ml], dtype=np.int64),
+                     merge_absorbed=np.array([e[2] for e in ml], dtype=np.int64))
+        os.replace(tmp, self.out / "state.npz")
+        st = {"archive_index": self.n_archived, "t": sim.t, "N": sim.N,
+              "resolver": resolver.state(), "ledger": self.ledger.to_dict(),
+              "history": self.history, "setup": self.setup, "config": self.cfg.to_dict(),
+              "initial": {k: (v.tolist() if isinstance(v, np.ndarray) else v)
+                          for k, v in self.init.items()},
+              "wall_time_s": self.wall_before + time.perf_counter() - self.wall0,
+              "units": "SI (s, m, kg)"}
+        tmp = self.out / "state.json.tmp"
+        with open(tmp, "w") as f:
+            json.dump(st, f)
+        os.replace(tmp, self.out / "state.json")
+        self.n_archived += 1
+
+
+def _initial_setup(sim, cfg, G):
+    """Time scales, radii, step and softening of a fresh run, from the bodies."""
+    m, r, x, v = particle_arrays(sim)
+    rho = m / (4.0 / 3.0 * np.pi * r ** 3)
+    rho_max = float(rho.max())
+    t_dyn = 1.0 / math.sqrt(G * rho_max)
+    rho_bulk = float(m.sum() / (4.0 / 3.0 * np.pi * r ** 3).sum())
+    r_ref = (3.0 * m.sum() / (4.0 * np.pi * rho_bulk)) ** (1.0 / 3.0)
+    r_esc = cfg.escape_radius or cfg.escape_factor * r_ref
+    return {"t_dyn": t_dyn, "rho_max": rho_max, "rho_bulk": rho_bulk, "R_ref": r_ref,
+            "R_esc": r_esc, "dt": cfg.dt or cfg.dt_factor * t_dyn,
+            "softening": cfg.softening_factor * float(r.min()),
+            "archive_interval": cfg.archive_interval or 2.5 * t_dyn,
+            "t_start": sim.t}
+
+
+def _start_fresh(run):
+    """Centre-of-mass frame, settings, initial totals, first escapers, the root box."""
+    sim, cfg = run.sim, run.cfg
+    sim.move_to_com()
+    run.setup = setup = _initial_setup(sim, cfg, run.G)
+    configure(sim, cfg, run.resolver)
+    sim.rand_seed = cfg.seed        # reproducible order of collision resolution
+    sim.softening = setup["softening"]
+    sim.dt = setup["dt"]
+    run.init = _totals(sim, run.resolver.spins)
+    run.init["n_bodies"] = sim.N
+    # unbound bodies already outside R_esc leave before the box is sized; then the
+    # frame moves to the remnant (it recoils from the ejecta: see _recentre)
+    _remove_escapers(sim, run.G, setup["R_esc"], run.resolver, run.ledger, setup["R_ref"])
+    _recentre(sim, sim.t, setup["R_ref"], run.ledger)
+    m, r, x, v = particle_arrays(sim)
+    r_box = max(2.0 * setup["R_esc"], 1.1 * float(np.abs(x).max(initial=0.0)))
+    sim.root_size = 2.0 * r_box
+    sim.N_root_x = sim.N_root_y = sim.N_root_z = 1
+    setup["R_box"] = r_box
+    run.history = [(sim.t, float(m.max(initial=0.0)), sim.N)]
+
+
+def _read_resume_state(out):
+    """state.json, the archived simulation it points to and state.npz, all checked."""
     import rebound
-    cfg = cfg or RunConfig()
-    wall0 = time.perf_counter()
-    out = Path(out_dir)
-    out.mkdir(parents=True, exist_ok=True)
-    meta, sim0, spins0, labels = load_handoff(handoff_dir)
-    G = float(meta["G"])
-    resolver = CollisionResolver(G, cfg.policy, cfg.restitution, spins0)
-    ledger = _Ledger()
+    st = _read_json(out / "state.json", "nothing to resume: run without --resume first")
+    for key in ("archive_index", "resolver", "ledger", "history", "initial", "setup",
+                "wall_time_s"):
+        if key not in st:
+            raise InputError(f"{out / 'state.json'}: key {key} missing")
     archive = out / "archive.bin"
-    history = []            # (t, M_lr, N)
-    wall_before = 0.0
-    if resume:
-        with open(out / "state.json") as f:
-            st = json.load(f)
+    if not archive.is_file():
+        raise InputError(f"{archive}: missing (state.json refers to it)")
+    try:
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", RuntimeWarning)
             sa = rebound.Simulationarchive(str(archive))
             sim = sa[st["archive_index"]]
-        z = np.load(out / "state.npz", allow_pickle=False)
-        if sim.N != z["uids"].size:
-            raise ValueError(f"{out}: archive snapshot has {sim.N} particles, state.npz "
-                             f"{z['uids'].size}")
-        _set_uids(sim, z["uids"])
-        resolver.spins = {int(k): tuple(s) for k, s in zip(z["spin_uids"], z["spins"])}
-        resolver.merge_log = [(float(t), int(a), int(b)) for t, a, b in
-                              zip(z["merge_t"], z["merge_survivor"], z["merge_absorbed"])]
-        resolver.load_state(st["resolver"])
-        ledger.load(st["ledger"])
-        history = [tuple(h) for h in st["history"]]
-        init = st["initial"]
-        init = {k: (np.array(v) if isinstance(v, list) else v) for k, v in init.items()}
-        setup = st["setup"]
-        wall_before = st["wall_time_s"]
-        configure(sim, cfg, resolver)
-        log.info("resumed at t = %.6g s from snapshot %d of %s", sim.t,
-                 st["archive_index"], archive)
-    else:
-        sim = sim0
-        if sim.N == 0:
-            raise ValueError(f"{handoff_dir}: the handoff has no bodies")
-        sim.move_to_com()
-        m, r, x, v = _arrays(sim)
-        rho = m / (4.0 / 3.0 * np.pi * r ** 3)
-        rho_max = float(rho.max())
-        t_dyn = 1.0 / math.sqrt(G * rho_max)
-        rho_bulk = float(m.sum() / (4.0 / 3.0 * np.pi * r ** 3).sum())
-        r_ref = (3.0 * m.sum() / (4.0 * np.pi * rho_bulk)) ** (1.0 / 3.0)
-        r_esc = cfg.escape_radius or cfg.escape_factor * r_ref
-        setup = {"t_dyn": t_dyn, "rho_max": rho_max, "rho_bulk": rho_bulk, "R_ref": r_ref,
-                 "R_esc": r_esc, "dt": cfg.dt or cfg.dt_factor * t_dyn,
-                 "softening": cfg.softening_factor * float(r.min()),
-                 "archive_interval": cfg.archive_interval or 2.5 * t_dyn,
-                 "t_start": sim.t}
-        configure(sim, cfg, resolver)
-        sim.rand_seed = cfg.seed        # reproducible order of collision resolution
-        sim.softening = setup["softening"]
-        sim.dt = setup["dt"]
-        init = _totals(sim, resolver.spins)
-        init["n_bodies"] = sim.N
-        # unbound bodies already outside R_esc leave before the box is sized; then the
-        # frame moves to the remnant (it recoils from the ejecta: see _recentre)
-        _remove_escapers(sim, G, r_esc, resolver, ledger, r_ref)
-        _recentre(sim, sim.t, r_ref, ledger)
-        m, r, x, v = _arrays(sim)
-        r_box = max(2.0 * r_esc, 1.1 * float(np.abs(x).max(initial=0.0)))
-        sim.root_size = 2.0 * r_box
-        sim.N_root_x = sim.N_root_y = sim.N_root_z = 1
-        setup["R_box"] = r_box
-        history.append((sim.t, float(m.max(initial=0.0)), sim.N))
-        if archive.exists():
-            archive.unlink()
-    t_dyn = setup["t_dyn"]
-    t0 = setup["t_start"]
+    except (RuntimeError, IndexError) as err:
+        raise InputError(f"{archive}: snapshot {st['archive_index']} (from state.json) "
+                         f"cannot be read ({err})") from None
+    try:
+        z = dict(np.load(out / "state.npz", allow_pickle=False))
+    except (OSError, ValueError) as err:
+        raise InputError(f"{out / 'state.npz'}: cannot read ({err})") from None
+    if sim.N != z["uids"].size:
+        raise InputError(f"{archive}: snapshot {st['archive_index']} has {sim.N} particles, "
+                         f"{out / 'state.npz'} {z['uids'].size}")
+    return st, sim, z
+
+
+def _resume(run):
+    """Continue from the last archived snapshot with the counters and ledgers saved beside it."""
+    st, sim, z = _read_resume_state(run.out)
+    resolver = run.resolver
+    set_body_ids(sim, z["uids"])
+    resolver.spins = {int(k): tuple(s) for k, s in zip(z["spin_uids"], z["spins"])}
+    resolver.merge_log = [(float(t), int(a), int(b)) for t, a, b in
+                          zip(z["merge_t"], z["merge_survivor"], z["merge_absorbed"])]
+    resolver.load_state(st["resolver"])
+    run.ledger.load(st["ledger"])
+    run.sim = sim
+    run.history = [tuple(h) for h in st["history"]]
+    run.init = {k: (np.array(v) if isinstance(v, list) else v)
+                for k, v in st["initial"].items()}
+    run.setup = st["setup"]
+    run.wall_before = st["wall_time_s"]
+    run.n_archived = st["archive_index"] + 1
+    configure(sim, run.cfg, resolver)
+    log.info("resumed at t = %.6g s from snapshot %d of %s", sim.t,
+             st["archive_index"], run.archive)
+
+
+def _plateau_reached(history, t, t0, t_dyn, cfg):
+    """M_lr grew by at most plateau_tol over the last plateau_factor t_dyn (and t_min is past)."""
+    if cfg.t_end is not None or t - t0 < cfg.t_min_factor * t_dyn:
+        return False
+    t_back = t - cfg.plateau_factor * t_dyn
+    past = [h for h in history if h[0] <= t_back]
+    if not past:
+        return False
+    m_now = history[-1][1]
+    return m_now > 0 and (m_now - past[-1][1]) <= cfg.plateau_tol * m_now
+
+
+def _chunk_end(t, v, dt, setup, check, t0, t_stop_max):
+    """The end of the next chunk: the next point of a fixed grid t0 + k * grid.
+
+    A fixed grid makes a resumed run stop where an uninterrupted one does; the grid is the
+    check interval, halved until no unbound body can cross from R_esc to the box wall
+    within one chunk.
+    """
+    vmax = float(np.linalg.norm(v, axis=1).max(initial=0.0))
+    grid = check
+    if vmax > 0:
+        limit = max(0.5 * (setup["R_box"] - setup["R_esc"]) / vmax, dt)
+        while grid > limit:
+            grid *= 0.5
+    k = math.floor((t - t0) / grid + 1e-9) + 1
+    while t0 + k * grid <= t:
+        k += 1
+    return min(t0 + k * grid, t_stop_max)
+
+
+def _check_finite(run, x, v):
+    """:class:`NumericalError` naming the first body with a non-finite position or velocity."""
+    bad = ~(np.isfinite(x).all(axis=1) & np.isfinite(v).all(axis=1))
+    if bad.any():
+        i = int(np.flatnonzero(bad)[0])
+        uid = int(body_ids(run.sim)[i])
+        name = run.labels[uid - 1] if 0 < uid <= len(run.labels) else "?"
+        raise NumericalError(
+            f"t = {run.sim.t:.6g} s: body {uid} (handoff name {name!r}) has position "
+            f"{x[i].tolist()} and velocity {v[i].tolist()}; the step dt = {run.sim.dt:.4g} s "
+            "may be too long (lower --dt-factor)")
+
+
+def _advance(run, t0, t_stop_max):
+    """Integrate one chunk; count box losses, remove escapers, re-centre; returns M_lr."""
+    import rebound
+    sim, resolver, ledger, setup = run.sim, run.resolver, run.ledger, run.setup
+    m, r, x, v = particle_arrays(sim)
+    t_target = _chunk_end(sim.t, v, sim.dt, setup, run.cfg.check_factor * setup["t_dyn"],
+                          t0, t_stop_max)
+    n_before, merges_before, mass_before = sim.N, resolver.n_merges, float(m.sum())
+    resolver.t = sim.t
+    try:
+        sim.integrate(t_target, exact_finish_time=0)
+    except rebound.NoParticles:     # everything left the box: counted below, then stop
+        pass
+    m_after, _, x_after, v_after = particle_arrays(sim)
+    _check_finite(run, x_after, v_after)
+    # box losses: bodies missing beyond those merged away
+    lost = n_before - (resolver.n_merges - merges_before) - sim.N
+    if lost > 0:
+        ledger.n_lost_box += lost
+        ledger.mass_lost_box += mass_before - float(m_after.sum())
+        log.warning("%d bodies left the REBOUND box (counted as lost)", lost)
+    _remove_escapers(sim, run.G, setup["R_esc"], resolver, ledger, setup["R_ref"])
+    # keep the box centred on the remnant and the remnant at rest, so that "within
+    # R_esc of the remnant" stays "within R_esc of the box centre" (the chunk length
+    # above relies on it)
+    _recentre(sim, sim.t, setup["R_ref"], ledger)
+    m_after = np.zeros(sim.N)
+    sim.serialize_particle_data(m=m_after)
+    m_lr = float(m_after.max(initial=0.0))
+    run.history.append((sim.t, m_lr, sim.N))
+    return m_lr
+
+
+def _integrate(run, next_archive):
+    """Chunks until t_end, the hard maximum or a plateau of M_lr; returns the stop reason."""
+    sim, cfg, setup = run.sim, run.cfg, run.setup
+    t_dyn, t0 = setup["t_dyn"], setup["t_start"]
     t_stop_max = t0 + (cfg.t_end if cfg.t_end is not None else cfg.t_max_factor * t_dyn)
-    check = cfg.check_factor * t_dyn
-    next_archive = (sim.t if not resume else sim.t + setup["archive_interval"])
-    n_archived = 0 if not resume else st["archive_index"] + 1
     progress = _Progress(cfg.progress)
     reason = "t_end" if cfg.t_end is not None else "t_max"
-    m_tot = float(meta["M_tot"])
     last_log = 0.0
-
-    def save_state():
-        nonlocal n_archived
-        sim.save_to_file(str(archive))
-        keys = list(resolver.spins.keys())
-        ml = resolver.merge_log
-        np.savez(out / "state.npz", uids=_uids(sim),
-                 spin_uids=np.array(keys, dtype=np.int64),
-                 spins=np.array([resolver.spins[k] for k in keys]).reshape(-1, 3),
-                 merge_t=np.array([e[0] for e in ml], dtype=np.float64),
-                 merge_survivor=np.array([e[1] for e in ml], dtype=np.int64),
-                 merge_absorbed=np.array([e[2] for e in ml], dtype=np.int64))
-        st = {"archive_index": n_archived, "t": sim.t, "N": sim.N,
-              "resolver": resolver.state(), "ledger": ledger.to_dict(),
-              "history": history, "setup": setup, "config": cfg.to_dict(),
-              "initial": {k: (v.tolist() if isinstance(v, np.ndarray) else v)
-                          for k, v in init.items()},
-              "wall_time_s": wall_before + time.perf_counter() - wall0,
-              "units": "SI (s, m, kg)"}
-        with open(out / "state.json", "w") as f:
-            json.dump(st, f)
-        n_archived += 1
-
     while True:
         if sim.t >= next_archive - 1e-9 * t_dyn:
-            save_state()
+            run.save_state()
             next_archive = sim.t + setup["archive_interval"]
         if sim.t >= t_stop_max or sim.N == 0:
             break
-        if cfg.t_end is None and sim.t - t0 >= cfg.t_min_factor * t_dyn:
-            t_back = sim.t - cfg.plateau_factor * t_dyn
-            past = [h for h in history if h[0] <= t_back]
-            if past:
-                m_now = history[-1][1]
-                if m_now > 0 and (m_now - past[-1][1]) <= cfg.plateau_tol * m_now:
-                    reason = "plateau"
-                    break
-        # chunk: to the next point of a fixed grid (t0 + k * grid), so that a resumed run
-        # stops where an uninterrupted one does; the grid is the check interval, halved
-        # until no unbound body can cross from R_esc to the box wall within one chunk
-        m, r, x, v = _arrays(sim)
-        vmax = float(np.linalg.norm(v, axis=1).max(initial=0.0))
-        grid = check
-        if vmax > 0:
-            limit = max(0.5 * (setup["R_box"] - setup["R_esc"]) / vmax, sim.dt)
-            while grid > limit:
-                grid *= 0.5
-        k = math.floor((sim.t - t0) / grid + 1e-9) + 1
-        while t0 + k * grid <= sim.t:
-            k += 1
-        t_target = min(t0 + k * grid, t_stop_max)
-        n_before, merges_before, mass_before = sim.N, resolver.n_merges, float(m.sum())
-        resolver.t = sim.t
-        try:
-            sim.integrate(t_target, exact_finish_time=0)
-        except rebound.NoParticles:     # everything left the box: counted below, then stop
-            pass
-        # box losses: bodies missing beyond those merged away
-        m_after = np.zeros(sim.N)
-        sim.serialize_particle_data(m=m_after)
-        lost = n_before - (resolver.n_merges - merges_before) - sim.N
-        if lost > 0:
-            ledger.n_lost_box += lost
-            ledger.mass_lost_box += mass_before - float(m_after.sum())
-            log.warning("%d bodies left the REBOUND box (counted as lost)", lost)
-        _remove_escapers(sim, G, setup["R_esc"], resolver, ledger, setup["R_ref"])
-        # keep the box centred on the remnant and the remnant at rest, so that "within
-        # R_esc of the remnant" stays "within R_esc of the box centre" (the chunk length
-        # above relies on it)
-        _recentre(sim, sim.t, setup["R_ref"], ledger)
-        m_after = np.zeros(sim.N)
-        sim.serialize_particle_data(m=m_after)
-        m_lr = float(m_after.max(initial=0.0))
-        history.append((sim.t, m_lr, sim.N))
-        frac = (sim.t - t0) / (t_stop_max - t0)
+        if _plateau_reached(run.history, sim.t, t0, t_dyn, cfg):
+            reason = "plateau"
+            break
+        m_lr = _advance(run, t0, t_stop_max)
         text = (f"t={sim.t:.4g} s ({(sim.t - t0) / t_dyn:.1f} t_dyn) N={sim.N} "
-                f"M_lr/M_tot={m_lr / m_tot:.4f} merges={resolver.n_merges} "
-                f"bounces={resolver.n_bounces} escaped={ledger.n_escaped}")
-        progress.show(frac, text)
+                f"M_lr/M_tot={m_lr / run.m_tot:.4f} merges={run.resolver.n_merges} "
+                f"bounces={run.resolver.n_bounces} escaped={run.ledger.n_escaped}")
+        progress.show((sim.t - t0) / (t_stop_max - t0), text)
         now = time.perf_counter()
         if now - last_log > 10.0:
             log.info(text)
             last_log = now
-    if sim.t > (next_archive - setup["archive_interval"]) + 1e-9 * t_dyn or n_archived == 0:
-        save_state()
+    if sim.t > (next_archive - setup["archive_interval"]) + 1e-9 * t_dyn or run.n_archived == 0:
+        run.save_state()
     progress.close()
-    wall = wall_before + time.perf_counter() - wall0
-    report = remnant_mod.analyse(sim, meta, resolver, ledger, init, setup, cfg, history,
-                                 reason, wall, out, labels)
+    return reason
+
+
+def _remove_outputs(out):
+    for name in OUTPUT_FILES + ("state.json.tmp", "state.npz.tmp", "remnant.json.tmp"):
+        (out / name).unlink(missing_ok=True)
+
+
+def reaccumulate(handoff_dir, out_dir, cfg: RunConfig | None = None, resume=False):
+    """Run the N-body stage; writes ``remnant.json`` and friends; returns the report.
+
+    Invalid input raises :class:`InputError` before anything is written; a fresh run that
+    fails (any exception but an interrupt) removes what it wrote, and the output directory
+    if it created it. A resumed run keeps the archive and state it resumed from.
+    """
+    cfg = cfg or RunConfig()
+    cfg.validate()
+    wall0 = time.perf_counter()
+    out = Path(out_dir)
+    meta, sim, spins, labels = load_handoff(handoff_dir)
+    G = float(meta["G"])
+    run = _Run(sim=sim, cfg=cfg, resolver=CollisionResolver(G, cfg.policy, cfg.restitution,
+                                                             spins),
+               ledger=_Ledger(), out=out, G=G, labels=labels, m_tot=float(meta["M_tot"]),
+               wall0=wall0)
+    if resume:
+        if not out.is_dir():
+            raise InputError(f"{out}: not a directory: nothing to resume")
+        _resume(run)
+        return _finish(run, meta, run.sim.t + run.setup["archive_interval"])
+    if sim.N == 0:
+        raise InputError(f"{handoff_dir}: the handoff has no bodies")
+    created = not out.exists()
+    out.mkdir(parents=True, exist_ok=True)
+    _remove_outputs(out)        # a fresh run replaces every file of an earlier one
+    try:
+        _start_fresh(run)
+        return _finish(run, meta, run.sim.t)
+    except Exception:
+        _remove_outputs(out)
+        if created:
+            shutil.rmtree(out, ignore_errors=True)
+        raise
+
+
+def _finish(run, meta, next_archive):
+    """Integrate, then analyse the end state into remnant.json / remnant_bodies.h5."""
+    reason = _integrate(run, next_archive)
+    wall = run.wall_before + time.perf_counter() - run.wall0
+    report = remnant.analyse(remnant.RunOutcome(
+        sim=run.sim, meta=meta, resolver=run.resolver, ledger=run.ledger, init=run.init,
+        setup=run.setup, cfg=run.cfg, history=run.history, reason=reason, wall=wall,
+        labels=run.labels), run.out)
     log.info("done: t = %.6g s (%s), M_lr/M_tot = %.4f, energy balance %.4f, "
-             "relative difference %s", sim.t, reason, report["M_lr_over_M_tot"],
+             "relative difference %s", run.sim.t, reason, report["M_lr_over_M_tot"],
              report["energy_balance_M_lr_over_M_tot"], report["relative_difference"])
     return report
 
@@ -456,7 +659,7 @@ def _recentre(sim, t, r_stop, ledger):
     """
     if sim.N == 0:
         return
-    m, r, x, v = _arrays(sim)
+    m, r, x, v = particle_arrays(sim)
     c, u = remnant_centre(m, x, v, r_stop)
     L0 = (m[:, None] * np.cross(x, v)).sum(axis=0)
     x -= c
@@ -477,7 +680,7 @@ def _remove_escapers(sim, G, r_esc, resolver, ledger, r_stop):
     """Remove unbound bodies beyond ``r_esc`` from the remnant's centre; count them."""
     if sim.N < 2:
         return 0
-    m, r, x, v = _arrays(sim)
+    m, r, x, v = particle_arrays(sim)
     c, u = remnant_centre(m, x, v, r_stop)
     dx = x - c
     dv = v - u
@@ -497,5 +700,5 @@ def _remove_escapers(sim, G, r_esc, resolver, ledger, r_stop):
         ledger.angular_momentum_escaped += m[i] * np.cross(x[i], v[i])
         if s is not None:
             ledger.angular_momentum_escaped += np.asarray(s)
-        _remove(sim, i)
+        remove_particle(sim, i)
     return gone.size

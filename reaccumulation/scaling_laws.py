@@ -48,7 +48,7 @@ ERG_PER_G = 1.0e-4
 
 #: Benz & Asphaug (1999) fit parameters (their Table III), cgs: Q_0 in erg/g, B in
 #: erg cm^3 g^-2 (with R in cm); ``rho`` is the material density in kg/m^3 (Tillotson
-#: rho_0 of their basalt and ice, see reference/numbers.md).
+#: rho_0 of their basalt and ice, see docs/references.md).
 BENZ_ASPHAUG_1999 = {
     "basalt_3kms": {"Q_0": 3.5e7, "a": -0.38, "B": 0.3, "b": 1.36, "rho": 2700.0, "speed": 3.0e3},
     "basalt_5kms": {"Q_0": 9.0e7, "a": -0.36, "B": 0.5, "b": 1.36, "rho": 2700.0, "speed": 5.0e3},

@@ -1,7 +1,7 @@
 """Handoff (SPH snapshot -> REBOUND bodies) and the energy-balance largest remnant.
 
 References: conservation laws (mass, momentum, angular momentum, volume), closed-form
-rigid-body spin of a cubic lattice, the uniform-sphere potential (numbers.md) and
+rigid-body spin of a cubic lattice, the uniform-sphere potential (docs/references.md) and
 synthetic states whose bound mass is known by construction (Plummer 1911 sphere sampled
 in virial equilibrium after Aarseth, Henon & Wielen 1974; escapers at twice the local
 escape speed; a Hubble flow faster than escape).
