@@ -325,7 +325,7 @@ def run_handoff(snapshot_path, out_dir, *, radius_rule="particle_density", drop_
     log.info("read %s: %d particles at t = %.6g s", snapshot_path, snap.n, snap.time)
     state = input_state(snapshot_path, snap)
     if state["warning"]:
-        log.warning("%s", state["warning"])
+        log.warning("warning: %s", state["warning"])
     if fragments and "damage" not in snap.fields_present:
         warnings.warn("fragments requested but the snapshot has no 'damage' field: every "
                       "particle counts as intact (damage 0)", RuntimeWarning)

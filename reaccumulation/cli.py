@@ -13,7 +13,9 @@ def build_parser():
         prog="reaccumulate",
         description="Run REBOUND (leapfrog, tree gravity, tree collisions) on a handoff "
                     "directory; writes DIR2/remnant.json, DIR2/remnant_bodies.h5 and a "
-                    "simulation archive DIR2/archive.bin. All values SI.")
+                    "simulation archive DIR2/archive.bin. All values SI. Exit status: 0 "
+                    "done, 2 invalid input (nothing computed, nothing left behind), 3 "
+                    "numerical trouble (a fresh run's files are removed).")
     p.add_argument("handoff_dir", help="directory written by `handoff`")
     p.add_argument("-o", "--output", required=True, help="output directory")
     p.add_argument("--t-end", type=float, default=None,
@@ -52,6 +54,7 @@ def main(argv=None):
     args = build_parser().parse_args(argv)
     logging.basicConfig(level=logging.WARNING if args.quiet else logging.INFO,
                         format="%(asctime)s %(name)s: %(message)s", stream=sys.stderr)
+    from .errors import InputError, NumericalError
     from .run import RunConfig, reaccumulate
     cfg = RunConfig(opening_angle=args.opening_angle, dt=args.dt, dt_factor=args.dt_factor,
                     t_end=args.t_end, t_min_factor=args.t_min_factor,
@@ -62,8 +65,15 @@ def main(argv=None):
                     progress=False if args.no_progress else None)
     try:
         rep = reaccumulate(args.handoff_dir, args.output, cfg, resume=args.resume)
-    except (ValueError, OSError, KeyError) as err:
+    except NumericalError as err:
+        print(f"reaccumulate: numerical trouble: {err}", file=sys.stderr)
+        return 3
+    except (InputError, ValueError) as err:
         print(f"reaccumulate: error: {err}", file=sys.stderr)
+        return 2
+    except OSError as err:      # e.g. the output directory cannot be written
+        where = f"{err.filename}: " if err.filename else ""
+        print(f"reaccumulate: error: {where}{err.strerror or err}", file=sys.stderr)
         return 2
     rd = rep["relative_difference"]
     print(f"t_end = {rep['t_end']:.6g} s ({rep['stop_reason']}): M_lr/M_tot = "

@@ -224,9 +224,11 @@ def _read_rebound_file(path):
             # "reset function pointers": configure() sets them; "corrupted": raised below
             warnings.simplefilter("ignore", RuntimeWarning)
             return rebound.Simulation(str(path))
-    except RuntimeError as err:
-        raise InputError(f"{path}: not a complete REBOUND simulation file (truncated or not "
-                         f"written by `handoff`; REBOUND says: {err})") from None
+    except RuntimeError:
+        # REBOUND's own text for a truncated or foreign file ("old Simulationarchives
+        # (version < 2)") misleads; say what it means
+        raise InputError(f"{path}: not a complete REBOUND simulation file (empty, truncated "
+                         "or not written by `handoff`; rerun `handoff`)") from None
 
 
 def _read_body_table(path, n_sim, sim_path):

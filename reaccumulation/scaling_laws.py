@@ -217,13 +217,17 @@ def ls2012_qstar_for_target(R_t, rho_t, rho_p, v, angle_deg=45.0, c_star=C_STAR,
     in log Q_R on (0, v^2/8]; log Q_R - log Q'*_RD rises monotonically with Q_R. Returns nan
     where even equal masses (Q_R = v^2/8) do not reach the threshold. Scalar arguments.
     """
+    q_max = v * v / 8.0
+
     def excess(log_q):
-        q = math.exp(log_q)
+        # exp(log(v^2/8)) can round one ulp above v^2/8 (it does for v = 1e9 m/s), which
+        # mass_ratio_for_energy rightly rejects; the bracket's top is v^2/8 itself
+        q = min(math.exp(log_q), q_max)
         r_p = float(projectile_radius(q, R_t, rho_t, rho_p, v))
         return log_q - math.log(float(qstar_rd_ls2012_oblique(R_t, r_p, rho_t, rho_p, angle_deg,
                                                               c_star, mu_bar, rho_1)))
 
-    hi = math.log(v * v / 8.0)
+    hi = math.log(q_max)
     lo = hi - 80.0
     if excess(hi) < 0.0:
         return float("nan")
@@ -235,4 +239,4 @@ def ls2012_qstar_for_target(R_t, rho_t, rho_p, v, angle_deg=45.0, c_star=C_STAR,
             hi = mid
         if hi - lo < 1e-14:
             break
-    return math.exp(0.5 * (lo + hi))
+    return min(math.exp(0.5 * (lo + hi)), q_max)

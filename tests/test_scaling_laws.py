@@ -129,3 +129,13 @@ def test_ls2012_self_consistent_guess_is_a_fixed_point():
     assert sl.qstar_rd_ls2012_oblique(R_t, r_p, rho, rho, 45.0) == pytest.approx(q, rel=1e-10)
     # gravity regime: bigger bodies are harder to disrupt
     assert sl.ls2012_qstar_for_target(1.0e5, rho, rho, v) > q > sl.ls2012_qstar_for_target(1.0e3, rho, rho, v)
+
+
+def test_ls2012_guess_never_asks_for_more_than_equal_masses_can_give():
+    # The bisection's upper end is Q_R = v^2/8 (equal masses). exp(log(v^2/8)) rounds one
+    # ulp above v^2/8 for many speeds (185 of 400 between 1e2 and 1e10 m/s, 1.0e9 among
+    # them), which the inverse problem rightly rejects; the solver must stay at or below
+    # the bound for every speed.
+    for v in np.geomspace(1.0e2, 1.0e10, 97):
+        q = sl.ls2012_qstar_for_target(1.0e4, 1300.0, 1300.0, float(v))
+        assert math.isnan(q) or 0.0 < q <= v * v / 8.0

@@ -96,14 +96,14 @@ def test_stage_command_line_contract(tmp_path):
         custom_target_types={"rubble_mu06": {"base": "friction", "library": "basalt",
                                              "overrides": {"damaged_friction_mu_d": 0.6}}},
         first_guess={"rubble_mu06": {"law": "fixed", "Q_R": 1234.0}},
-        sph={"set": {"stop.t_end": 100.0}}, handoff={"args": "--min-bodies 2"})
+        sph={"set": {"stop.t_end": 100.0}}, handoff={"args": "--min-fragment-particles 2"})
     out = snakemake(tmp_path, "-n", "-p", "--cores", "1", "--configfile", cfg).stdout
     run = "runs/rubble_mu06/Rt5000/N400/QR1234"
     assert (f"sph run impact -o {run}/sph --set impact.target_radius=5000 --set impact.Q_R=1234 "
             "--set impact.speed=4000 --set impact.angle_deg=30 --set impact.target_type=friction "
             "--set impact.n_target=400 --set materials.target.library=basalt "
             "--set materials.target.overrides.damaged_friction_mu_d=0.6 --set stop.t_end=100.0") in out
-    assert f"handoff {run}/sph/final.h5 -o {run}/handoff --min-bodies 2" in out
+    assert f"handoff {run}/sph/final.h5 -o {run}/handoff --min-fragment-particles 2" in out
     assert f"reaccumulate {run}/handoff -o {run}/reacc" in out
 
 

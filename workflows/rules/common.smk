@@ -1,5 +1,12 @@
 # Configuration, target types and the grid of runs. Plain Python (math, json, shlex) plus
-# reaccumulation.scaling_laws (numpy only), so planning stays fast on a login node.
+# reaccumulation.scaling_laws (numpy only), so planning stays fast on a login node; the one
+# heavier step, loading the sph scene for each distinct run (sph.scene, ~2 s with numba), runs
+# once when the workflow starts and not in cluster jobs.
+#
+# Every config value is checked when the workflow starts (dry runs too): YAML 1.2 numbers,
+# finite, the schema, target types, energies, the stage arguments and the sph scene with
+# each run's --set values. A bad value ends the workflow with one line naming its key and
+# exit status 2 (workflows/config_checks.py).
 import json
 import math
 import shlex
@@ -9,12 +16,30 @@ from pathlib import Path
 from snakemake.utils import validate
 
 REPO = Path(workflow.basedir).parent
-if str(REPO) not in sys.path:  # the project may be used from a checkout without installation
-    sys.path.insert(0, str(REPO))
+for _path in (REPO, Path(workflow.basedir)):  # the project may be used from a checkout
+    if str(_path) not in sys.path:
+        sys.path.insert(0, str(_path))
 
 from reaccumulation import scaling_laws  # noqa: E402
+import config_checks  # noqa: E402
 
-validate(config, "../schemas/config.schema.yaml")
+SCHEMA = Path(workflow.basedir) / "schemas" / "config.schema.yaml"
+
+
+def _stop(err):
+    """A config error: one line on stderr, exit status 2, nothing planned."""
+    print(f"snakemake: {err}", file=sys.stderr)
+    sys.exit(2)
+
+
+try:
+    # Snakemake's configfile reader is YAML 1.1 (2e-1, 1.0e9 are strings there)
+    config_checks.normalise_numbers(config, [f for f in workflow.configfiles if Path(f).is_file()])
+    config_checks.check_finite(config)
+    config_checks.check_schema(config, SCHEMA)
+except config_checks.ConfigError as _err:
+    _stop(_err)
+validate(config, str(SCHEMA))  # fills the schema defaults
 
 PYTHON = shlex.quote(sys.executable)
 SCRIPTS = Path(workflow.basedir) / "scripts"
@@ -42,7 +67,7 @@ Q_R_MAX = SPEED ** 2 / 8.0
 
 
 def _config_error(key, value, expected):
-    raise ValueError(f"config: {key} = {value!r}: {expected}")
+    raise config_checks.ConfigError(f"config: {key} = {value!r}: {expected}")
 
 
 def target_type_spec(name):
@@ -92,7 +117,10 @@ def _check_config():
                               f"above v^2/8 = {Q_R_MAX:.4g} J/kg (projectile heavier than target)")
 
 
-_check_config()
+try:
+    _check_config()
+except config_checks.ConfigError as _err:
+    _stop(_err)
 
 
 def fmt(value, digits=6):
@@ -105,15 +133,23 @@ def first_guess(target_type, R_t):
     spec = target_type_spec(target_type)
     guess, rho = spec["first_guess"], spec["density"]
     law = guess["law"]
-    if law == "ls2012":
-        q = scaling_laws.ls2012_qstar_for_target(R_t, rho, rho, SPEED, ANGLE)
-        if not math.isfinite(q):
-            q = Q_R_MAX / 4.0
-    elif law.startswith("ba99_"):
-        q = float(scaling_laws.qstar_d_benz_asphaug_table(R_t, law[len("ba99_"):]))
-    else:
-        q = float(guess["Q_R"])
-    return q * float(guess.get("factor", 1.0))
+    try:
+        if law == "ls2012":
+            q = scaling_laws.ls2012_qstar_for_target(R_t, rho, rho, SPEED, ANGLE)
+            if not math.isfinite(q):
+                q = Q_R_MAX / 4.0
+        elif law.startswith("ba99_"):
+            q = float(scaling_laws.qstar_d_benz_asphaug_table(R_t, law[len("ba99_"):]))
+        else:
+            q = float(guess["Q_R"])
+    except (ValueError, ArithmeticError) as err:
+        _config_error(f"first_guess.{target_type}.law", law,
+                      f"cannot be evaluated at R_t = {R_t} m, impact.speed = {SPEED} m/s ({err})")
+    q *= float(guess.get("factor", 1.0))
+    if not (math.isfinite(q) and q > 0.0):
+        _config_error(f"first_guess.{target_type}", dict(guess),
+                      f"gives Q*_RD = {q} J/kg at R_t = {R_t} m; expected a finite number > 0")
+    return q
 
 
 def first_pass_energies(target_type, R_t):
@@ -175,19 +211,34 @@ def stage_files(points, *names):
 RUN_FILES = ("point.json", "sph/summary.json", "handoff/handoff.json", "reacc/remnant.json")
 
 
+def sph_set_items(point):
+    """The --set values of one sph run: (config key it comes from, scene key, value text)."""
+    t = point["target_type"]
+    spec = target_type_spec(t)
+    base_key = f"custom_target_types.{t}" if t in config.get("custom_target_types", {}) \
+        else "target_types"
+    items = [("radii", "impact.target_radius", point["R_t"]),
+             (f"energies / first_guess.{t} / extra_energies (Q_R)", "impact.Q_R", point["Q_R"]),
+             ("impact.speed", "impact.speed", fmt(SPEED)),
+             ("impact.angle_deg", "impact.angle_deg", fmt(ANGLE)),
+             (f"{base_key}.base" if base_key != "target_types" else "target_types",
+              "impact.target_type", spec["base"]),
+             ("resolutions", "impact.n_target", point["n_target"])]
+    if spec["library"]:
+        items.append((f"{base_key}.library", "materials.target.library", spec["library"]))
+    for name, value in sorted(spec["overrides"].items()):
+        items.append((f"{base_key}.overrides.{name}", f"materials.target.overrides.{name}",
+                      _scalar(value)))
+    for key, value in sorted(config["sph"]["set"].items()):
+        items.append((f"sph.set.{key}", key, _scalar(value)))
+    return items
+
+
 def sph_sets(wildcards):
     """The --set arguments of one sph run, shell-quoted."""
-    spec = target_type_spec(wildcards.target_type)
-    sets = [("impact.target_radius", wildcards.R_t), ("impact.Q_R", wildcards.Q_R),
-            ("impact.speed", fmt(SPEED)), ("impact.angle_deg", fmt(ANGLE)),
-            ("impact.target_type", spec["base"]), ("impact.n_target", wildcards.n_target)]
-    if spec["library"]:
-        sets.append(("materials.target.library", spec["library"]))
-    for name, value in sorted(spec["overrides"].items()):
-        sets.append((f"materials.target.overrides.{name}", value))
-    for key, value in sorted(config["sph"]["set"].items()):
-        sets.append((key, value))
-    return " ".join("--set " + shlex.quote(f"{k}={_scalar(v)}") for k, v in sets)
+    point = dict(target_type=wildcards.target_type, R_t=wildcards.R_t, Q_R=wildcards.Q_R,
+                 n_target=wildcards.n_target)
+    return " ".join("--set " + shlex.quote(f"{k}={v}") for _, k, v in sph_set_items(point))
 
 
 def _scalar(value):
@@ -220,3 +271,32 @@ def resource(rule_name, key, default, scale_with_attempt=False):
                 value = entry[key]
         return value * attempt if scale_with_attempt else value
     return get
+
+
+def _check_runs():
+    """The stage arguments, and the sph scene with the --set values of the first-pass runs:
+    for each (target type, radius, resolution) its lowest and highest energy."""
+    from handoff.cli import build_parser as handoff_parser
+    from reaccumulation.cli import build_parser as reaccumulate_parser
+
+    config_checks.check_stage_args("handoff.args", config["handoff"]["args"], handoff_parser,
+                                   ["final.h5", "-o", "handoff"])
+    config_checks.check_stage_args("reaccumulate.args", config["reaccumulate"]["args"],
+                                   reaccumulate_parser, ["handoff", "-o", "reacc"])
+    groups = {}
+    for point in first_pass_points():
+        key = (point["target_type"], point["R_t"], point["n_target"])
+        groups.setdefault(key, []).append(point)
+    runs = []
+    for points in groups.values():
+        points.sort(key=lambda p: float(p["Q_R"]))
+        for point in {id(p): p for p in (points[0], points[-1])}.values():
+            runs.append((run_dir(point), sph_set_items(point)))
+    config_checks.check_scene(config["sph"]["scene"], runs)
+
+
+if not getattr(workflow, "remote_exec", False):
+    try:
+        _check_runs()
+    except config_checks.ConfigError as _err:
+        _stop(_err)

@@ -1,8 +1,9 @@
 $schema: "https://json-schema.org/draft/2020-12/schema"
 title: Q*_RD workflow configuration
 description: >
-  Configuration of workflows/Snakefile (validated with snakemake.utils.validate before any job
-  is planned). SI units throughout: radii in m, speeds in m/s, energies in J/kg, angles in
+  Configuration of workflows/Snakefile (checked by workflows/config_checks.py and validated
+  with snakemake.utils.validate before any job is planned; numbers in YAML 1.2 syntax, all
+  finite). SI units throughout: radii in m, speeds in m/s, energies in J/kg, angles in
   degrees, runtime in minutes and memory in MB (Snakemake's resource conventions).
 type: object
 additionalProperties: false
@@ -54,7 +55,14 @@ properties:
     additionalProperties: false
     default: {}
     properties:
-      speed: {$ref: "#/$defs/positive", default: 3000.0, description: "impact speed V_i, m/s"}
+      speed:
+        type: number
+        exclusiveMinimum: 0
+        # 100 km/s is above any impact in the Solar System (a retrograde comet meets the Earth
+        # at ~72 km/s); a larger value is a typo (1.0e+9 for 1.0e+3), not a collision study
+        exclusiveMaximum: 1.0e+5
+        default: 3000.0
+        description: "impact speed V_i, m/s (0 < V_i < 100 km/s)"
       angle_deg:
         type: number
         minimum: 0
