@@ -275,7 +275,8 @@ def resource(rule_name, key, default, scale_with_attempt=False):
 
 def _check_runs():
     """The stage arguments, and the sph scene with the --set values of the first-pass runs:
-    for each (target type, radius, resolution) its lowest and highest energy."""
+    for each (target type, radius, resolution) its highest energy (the projectile is largest
+    there), and for each target type its lowest energy (~20 ms per scene load)."""
     from handoff.cli import build_parser as handoff_parser
     from reaccumulation.cli import build_parser as reaccumulate_parser
 
@@ -283,16 +284,17 @@ def _check_runs():
                                    ["final.h5", "-o", "handoff"])
     config_checks.check_stage_args("reaccumulate.args", config["reaccumulate"]["args"],
                                    reaccumulate_parser, ["handoff", "-o", "reacc"])
-    groups = {}
+    highest, lowest = {}, {}
     for point in first_pass_points():
         key = (point["target_type"], point["R_t"], point["n_target"])
-        groups.setdefault(key, []).append(point)
-    runs = []
-    for points in groups.values():
-        points.sort(key=lambda p: float(p["Q_R"]))
-        for point in {id(p): p for p in (points[0], points[-1])}.values():
-            runs.append((run_dir(point), sph_set_items(point)))
-    config_checks.check_scene(config["sph"]["scene"], runs)
+        if key not in highest or float(point["Q_R"]) > float(highest[key]["Q_R"]):
+            highest[key] = point
+        t = point["target_type"]
+        if t not in lowest or float(point["Q_R"]) < float(lowest[t]["Q_R"]):
+            lowest[t] = point
+    points = {run_dir(p): p for p in [*highest.values(), *lowest.values()]}
+    config_checks.check_scene(config["sph"]["scene"],
+                              [(name, sph_set_items(p)) for name, p in sorted(points.items())])
 
 
 if not getattr(workflow, "remote_exec", False):
