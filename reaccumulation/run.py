@@ -34,6 +34,11 @@ Set-up (all SI; G from the handoff file, CODATA 2018):
 - Simulation archive ``archive.bin`` every ``archive_interval`` s of model time (default
   2.5 t_dyn) and at the end, with ``state.json`` / ``state.npz`` beside it (counters, spin
   ledger, merger log, M_lr history), so ``--resume`` continues bit for bit.
+- Input and faults: the handoff directory, a resume state and every setting are checked
+  before anything is written (:class:`~reaccumulation.errors.InputError`, naming the file,
+  the dataset and the first bad body); a non-finite position or velocity during the run is
+  a :class:`~reaccumulation.errors.NumericalError`. A fresh run that fails removes what it
+  wrote (:data:`OUTPUT_FILES`) and the output directory if it created it.
 """
 from __future__ import annotations
 
