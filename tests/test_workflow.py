@@ -56,8 +56,8 @@ def write_config(tmp_path, **cfg):
 def test_default_config_dry_run(tmp_path):
     out = snakemake(tmp_path, "-n", "--cores", "1").stdout
     counts = dict(re.findall(r"^(\w+)\s+(\d+)$", out, flags=re.M))
-    # 2 types x 1 radius x 4 energies x 1 resolution, three stages each, one aggregation
-    assert counts["sph"] == counts["handoff"] == counts["reaccumulate"] == "8"
+    # 2 types x 1 radius x 4 energies x 2 resolutions, three stages each, one aggregation
+    assert counts["sph"] == counts["handoff"] == counts["reaccumulate"] == "16"
     assert counts["qstar"] == counts["plot_qstar"] == "1" and "qstar_pass1" not in counts
 
 
@@ -330,7 +330,7 @@ FAKE_SPH_SNAPSHOT = textwrap.dedent('''\
                    d["density"], smoothing_length=np.full(d["mass"].size, 1.3 * d["spacing"]))
     M_t = float(sl.sphere_mass(R_t, 1300.0)); m_p = float(sl.mass_ratio_for_energy(Q_R, v)) * M_t
     json.dump(dict(n_particles=int(d["mass"].size), dim=3, steps=1, t_end=0.0, wall_time_s=0.0,
-                   termination="synthetic", energy_error=0.0, momentum_error=0.0,
+                   termination="t_end", energy_error=0.0, momentum_error=0.0,
                    Q=float(sl.specific_impact_energy(m_p, M_t, v)), Q_R=Q_R,
                    R_C1=float(sl.combined_radius(M_t + m_p)),
                    impact=dict(R_t=R_t, R_p=float(sl.sphere_radius(m_p, 1300.0)), M_t=M_t, m_p=m_p)),
