@@ -106,6 +106,59 @@ def test_bad_override_raises_naming_the_key(name, overrides, key):
         resolve_material(name, overrides)
 
 
+# --- the data file: library.yaml is validated when loaded ----------------------------------
+def _library_with(tmp_path, edit):
+    """Write a copy of the shipped library.yaml changed by ``edit(data)`` and load it."""
+    import yaml
+
+    from sph.materials.library import _LIBRARY_FILE, load_library
+    from sph.yaml_loader import load_yaml
+
+    data = load_yaml(_LIBRARY_FILE.read_text())
+    edit(data)
+    path = tmp_path / "library.yaml"
+    path.write_text(yaml.safe_dump(data, sort_keys=False))
+    return load_library(path)
+
+
+def _param(data, material, key):
+    return data["materials"][material]["parameters"][key]
+
+
+def test_library_file_round_trips(tmp_path):
+    """Dumping and reloading the shipped file gives the same table (the loader is not fooled
+    by formatting, and the test helper below edits only what it says)."""
+    materials, descriptions = _library_with(tmp_path, lambda data: None)
+    assert materials == MATERIALS and descriptions == DESCRIPTIONS
+
+
+@pytest.mark.parametrize("edit, where", [
+    (lambda d: _param(d, "basalt", "rho0").update(unit="g/cm^3"), "basalt.parameters.rho0"),
+    (lambda d: _param(d, "granite", "cohesion_Y0").pop("source"), "granite.parameters.cohesion_Y0"),
+    (lambda d: _param(d, "ice", "weibull_m").update(source="{NO_SUCH_CITATION}"),
+     "ice.parameters.weibull_m"),
+    (lambda d: _param(d, "basalt", "tillotson_A").update(value=float("inf")),
+     "basalt.parameters.tillotson_A"),
+    (lambda d: _param(d, "basalt", "tillotson_A").update(value="26.7 GPa"),
+     "basalt.parameters.tillotson_A"),
+    (lambda d: d["materials"]["nylon"]["parameters"].update(
+        young_modulus={"value": 1.0, "unit": "Pa", "source": "made up for the test"}),
+     "nylon.parameters.young_modulus"),
+    (lambda d: d["materials"]["rubber"]["models"]["eos"].update(value="aneos"),
+     "rubber.models.eos"),
+    (lambda d: d["materials"]["rubber"]["models"].pop("damage_model"), "rubber.models"),
+    (lambda d: (_param(d, "pumice", "rho0").pop("value"),
+                _param(d, "pumice", "rho0").update(same_as="basalt.no_such_key")),
+     "materials.pumice: same_as basalt.no_such_key"),
+    (lambda d: _param(d, "gypsum", "shear_modulus").update(derive="no_such_function"),
+     "gypsum.parameters.shear_modulus"),
+    (lambda d: _param(d, "basalt", "rho0").update(value=-1.0), "basalt"),
+])
+def test_bad_library_entry_raises_naming_material_and_key(tmp_path, edit, where):
+    with pytest.raises(ValueError, match=where.replace(".", r"\.")):
+        _library_with(tmp_path, edit)
+
+
 def test_unknown_material_raises():
     with pytest.raises(ValueError, match="no_such_rock"):
         resolve_material("no_such_rock")
