@@ -168,6 +168,50 @@ def _hot_branch(rho, u, rho0, A, E0, a, b, alpha, beta):
     return p, dp_drho, dp_du
 
 
+@njit(cache=True, inline="always")
+def _tillotson_pressure_and_derivatives(rho, u, params_row, eta_min):
+    """The one implementation of the regions: ``(P, dP/drho|_u, dP/du|_rho, region)`` for
+    ``rho > 0``, with the cold-expansion cut-off ``eta_min`` (cavitated: all zero) and the
+    exact derivative of the interpolation (T3). :func:`tillotson_state` (pressure and c^2)
+    and :func:`tillotson_pressure_derivatives` (P-alpha) both call it, inlined, so the two
+    cannot drift apart."""
+    rho0 = params_row[RHO0]
+    A = params_row[TILL_A]
+    B = params_row[TILL_B]
+    E0 = params_row[TILL_E0]
+    e_iv = params_row[TILL_EIV]
+    e_cv = params_row[TILL_ECV]
+    a = params_row[TILL_SMALL_A]
+    b = params_row[TILL_SMALL_B]
+    u_pos = u if u > 0.0 else 0.0
+    eta = rho / rho0
+
+    if eta >= 1.0:
+        p, dp_drho, dp_du = _cold_branch(rho, u_pos, rho0, A, B, E0, a, b)
+        return p, dp_drho, dp_du, REGION_COMPRESSED
+
+    cavitated = eta < eta_min
+    if u_pos <= e_iv:
+        if cavitated:
+            return 0.0, 0.0, 0.0, REGION_CAVITATED
+        p, dp_drho, dp_du = _cold_branch(rho, u_pos, rho0, A, B, E0, a, b)
+        return p, dp_drho, dp_du, REGION_COLD_EXPANDED
+
+    pe, dpe_drho, dpe_du = _hot_branch(rho, u_pos, rho0, A, E0, a, b,
+                                       params_row[TILL_ALPHA], params_row[TILL_BETA])
+    if u_pos >= e_cv:
+        return pe, dpe_drho, dpe_du, REGION_HOT_EXPANDED
+
+    if cavitated:
+        pc, dpc_drho, dpc_du = 0.0, 0.0, 0.0
+    else:
+        pc, dpc_drho, dpc_du = _cold_branch(rho, u_pos, rho0, A, B, E0, a, b)
+    de = e_cv - e_iv
+    f = (u_pos - e_iv) / de
+    return (f * pe + (1.0 - f) * pc, f * dpe_drho + (1.0 - f) * dpc_drho,
+            f * dpe_du + (1.0 - f) * dpc_du + (pe - pc) / de, REGION_PARTIAL_VAPOUR)
+
+
 @njit(cache=True)
 def tillotson_state(rho, u, params_row, eta_min, floor_fraction):
     """Tillotson pressure and *unfloored* c^2 with explicit bounds.
@@ -178,47 +222,10 @@ def tillotson_state(rho, u, params_row, eta_min, floor_fraction):
     fraction is only used for ``rho <= 0`` here. :func:`tillotson_pressure_sound_speed`
     applies the module defaults and the floor.
     """
-    rho0 = params_row[RHO0]
-    A = params_row[TILL_A]
-    B = params_row[TILL_B]
-    E0 = params_row[TILL_E0]
-    e_iv = params_row[TILL_EIV]
-    e_cv = params_row[TILL_ECV]
-    a = params_row[TILL_SMALL_A]
-    b = params_row[TILL_SMALL_B]
-    alpha = params_row[TILL_ALPHA]
-    beta = params_row[TILL_BETA]
-
     if not rho > 0.0:
-        return 0.0, floor_fraction * A / rho0, REGION_CAVITATED
-    u_pos = u if u > 0.0 else 0.0
-    eta = rho / rho0
-
-    if eta >= 1.0:
-        p, dp_drho, dp_du = _cold_branch(rho, u_pos, rho0, A, B, E0, a, b)
-        return p, dp_drho + p / (rho * rho) * dp_du, REGION_COMPRESSED
-
-    cavitated = eta < eta_min
-    if u_pos <= e_iv:
-        if cavitated:
-            return 0.0, 0.0, REGION_CAVITATED
-        p, dp_drho, dp_du = _cold_branch(rho, u_pos, rho0, A, B, E0, a, b)
-        return p, dp_drho + p / (rho * rho) * dp_du, REGION_COLD_EXPANDED
-
-    pe, dpe_drho, dpe_du = _hot_branch(rho, u_pos, rho0, A, E0, a, b, alpha, beta)
-    if u_pos >= e_cv:
-        return pe, dpe_drho + pe / (rho * rho) * dpe_du, REGION_HOT_EXPANDED
-
-    if cavitated:
-        pc, dpc_drho, dpc_du = 0.0, 0.0, 0.0
-    else:
-        pc, dpc_drho, dpc_du = _cold_branch(rho, u_pos, rho0, A, B, E0, a, b)
-    de = e_cv - e_iv
-    f = (u_pos - e_iv) / de
-    p = f * pe + (1.0 - f) * pc
-    dp_drho = f * dpe_drho + (1.0 - f) * dpc_drho
-    dp_du = f * dpe_du + (1.0 - f) * dpc_du + (pe - pc) / de
-    return p, dp_drho + p / (rho * rho) * dp_du, REGION_PARTIAL_VAPOUR
+        return 0.0, floor_fraction * params_row[TILL_A] / params_row[RHO0], REGION_CAVITATED
+    p, dp_drho, dp_du, region = _tillotson_pressure_and_derivatives(rho, u, params_row, eta_min)
+    return p, dp_drho + p / (rho * rho) * dp_du, region
 
 
 @njit(cache=True)
@@ -309,39 +316,11 @@ def tillotson_pressure_derivatives(rho, u, params_row):
     """Pressure and its partial derivatives ``(P, dP/drho|_u, dP/du|_rho)`` (Pa, m^2/s^2,
     kg/m^3) of exactly the pressure :func:`tillotson_pressure_sound_speed` returns: the
     same regions, cold-expansion cut-off :data:`ETA_MIN` (cavitated: all zero) and the
-    exact derivative of the interpolation (T3) given in the module docstring. Used by the
-    P-alpha porosity model (Jutzi et al. 2008 eqs. 8-12), which needs the matrix EOS
-    derivatives at ``(alpha rho, u)``.
+    exact derivative of the interpolation (T3) given in the module docstring, from the same
+    inlined helper. Used by the P-alpha porosity model (Jutzi et al. 2008 eqs. 8-12), which
+    needs the matrix EOS derivatives at ``(alpha rho, u)``. ``rho <= 0`` gives zeros.
     """
-    rho0 = params_row[RHO0]
-    A = params_row[TILL_A]
-    B = params_row[TILL_B]
-    E0 = params_row[TILL_E0]
-    e_iv = params_row[TILL_EIV]
-    e_cv = params_row[TILL_ECV]
-    a = params_row[TILL_SMALL_A]
-    b = params_row[TILL_SMALL_B]
-    alpha = params_row[TILL_ALPHA]
-    beta = params_row[TILL_BETA]
     if not rho > 0.0:
         return 0.0, 0.0, 0.0
-    u_pos = u if u > 0.0 else 0.0
-    eta = rho / rho0
-    if eta >= 1.0:
-        return _cold_branch(rho, u_pos, rho0, A, B, E0, a, b)
-    cavitated = eta < ETA_MIN
-    if u_pos <= e_iv:
-        if cavitated:
-            return 0.0, 0.0, 0.0
-        return _cold_branch(rho, u_pos, rho0, A, B, E0, a, b)
-    pe, dpe_drho, dpe_du = _hot_branch(rho, u_pos, rho0, A, E0, a, b, alpha, beta)
-    if u_pos >= e_cv:
-        return pe, dpe_drho, dpe_du
-    if cavitated:
-        pc, dpc_drho, dpc_du = 0.0, 0.0, 0.0
-    else:
-        pc, dpc_drho, dpc_du = _cold_branch(rho, u_pos, rho0, A, B, E0, a, b)
-    de = e_cv - e_iv
-    f = (u_pos - e_iv) / de
-    return (f * pe + (1.0 - f) * pc, f * dpe_drho + (1.0 - f) * dpc_drho,
-            f * dpe_du + (1.0 - f) * dpc_du + (pe - pc) / de)
+    p, dp_drho, dp_du, region = _tillotson_pressure_and_derivatives(rho, u, params_row, ETA_MIN)
+    return p, dp_drho, dp_du
