@@ -128,8 +128,10 @@ def _param(data, material, key):
 def test_library_file_round_trips(tmp_path):
     """Dumping and reloading the shipped file gives the same table (the loader is not fooled
     by formatting, and the test helper below edits only what it says)."""
-    materials, descriptions = _library_with(tmp_path, lambda data: None)
-    assert materials == MATERIALS and descriptions == DESCRIPTIONS
+    from sph.materials.library import SAME_AS
+
+    materials, descriptions, same_as = _library_with(tmp_path, lambda data: None)
+    assert materials == MATERIALS and descriptions == DESCRIPTIONS and same_as == SAME_AS
 
 
 @pytest.mark.parametrize("edit, where", [

@@ -55,12 +55,12 @@ _ALLOWED_KEYS = set(PARAMETER_NAMES) | set(MODEL_TABLES)
 _UNITS = {name: unit for name, unit, _ in PARAMETERS}
 _MATERIAL_FIELDS = {"description", "models", "inputs", "parameters"}
 _INPUT_FIELDS = {"value", "unit", "source"}
-_PARAMETER_FIELDS = {"value", "same_as", "derive", "input", "unit", "source"}
+_PARAMETER_FIELDS = {"value", "same_as", "derive", "input", "material", "unit", "source"}
 
 # --- derivations: a parameter written {derive: NAME} in library.yaml is NAME(params, inputs,
-# spec, lookup) below, with ``params`` the material's values resolved so far, ``inputs`` its
-# `inputs` block, ``spec`` the YAML entry and ``lookup(material, key)`` another material's
-# value. Each function is the derivation its entry's source states.
+# spec, library) below, with ``params`` the material's values resolved so far, ``inputs`` its
+# `inputs` block, ``spec`` the YAML entry and ``library`` the loader (``library.material(name)``
+# another material's record). Each function is the derivation its entry's source states.
 
 #: Porous bulk elastic speed c_e where no measurement exists: the gypsum measurement
 #: (c_l ~ 2 km/s, Jutzi 2015 sec. 2.3.2) is ~0.5 of its matrix bulk sound speed
@@ -70,27 +70,27 @@ _PARAMETER_FIELDS = {"value", "same_as", "derive", "input", "unit", "source"}
 POROUS_SPEED_RATIO = 0.5
 
 
-def _bulk_modulus_from_young_poisson(params, inputs, spec, lookup):
+def _bulk_modulus_from_young_poisson(params, inputs, spec, library):
     """Isotropic elasticity: K = E / (3 (1 - 2 nu))."""
     return inputs["young_modulus"] / (3.0 * (1.0 - 2.0 * inputs["poisson_ratio"]))
 
 
-def _shear_modulus_from_young_poisson(params, inputs, spec, lookup):
+def _shear_modulus_from_young_poisson(params, inputs, spec, library):
     """Isotropic elasticity: G = E / (2 (1 + nu))."""
     return inputs["young_modulus"] / (2.0 * (1.0 + inputs["poisson_ratio"]))
 
 
-def _distention_of_sphere(params, inputs, spec, lookup):
+def _distention_of_sphere(params, inputs, spec, library):
     """alpha_0 = rho0 / rho_bulk with rho_bulk = M / (pi D^3 / 6) of a spherical target."""
     return params["rho0"] / (inputs["target_mass"] / (math.pi / 6.0 * inputs["target_diameter"] ** 3))
 
 
-def _distention_of_bulk_density(params, inputs, spec, lookup):
+def _distention_of_bulk_density(params, inputs, spec, library):
     """alpha_0 = rho0 / rho_bulk for a given bulk density."""
     return params["rho0"] / inputs["bulk_density"]
 
 
-def _bulk_speed_from_longitudinal(params, inputs, spec, lookup):
+def _bulk_speed_from_longitudinal(params, inputs, spec, library):
     """Bulk c_e of a measured longitudinal speed c_l. In the elastic P-alpha regime both
     porous moduli are the matrix ones times the same factor (sph.porosity.p_alpha), so
     c_l^2 = c_e^2 (1 + 4 G_s / (3 K_s)) and c_e = c_l / sqrt(1 + 4 G_s / (3 K_s))."""
@@ -98,17 +98,41 @@ def _bulk_speed_from_longitudinal(params, inputs, spec, lookup):
     return inputs["longitudinal_speed"] / math.sqrt(ratio)
 
 
-def _friction_of_angle(params, inputs, spec, lookup):
+def _friction_of_angle(params, inputs, spec, library):
     """Friction coefficient tan(angle) of the friction angle named by the entry's `input`."""
     return math.tan(math.radians(inputs[spec["input"]]))
 
 
-def _porous_sound_speed_half_matrix(params, inputs, spec, lookup):
+def _porous_sound_speed_half_matrix(params, inputs, spec, library):
     """c_e = POROUS_SPEED_RATIO sqrt(A / rho0) of the matrix (ASSUMED, see the constant)."""
     return POROUS_SPEED_RATIO * math.sqrt(params["tillotson_A"] / params["rho0"])
 
 
+def _elastic_match(spec, library) -> dict:
+    """Reference-state wave speeds (sph.materials.wave_speed) of the material named by the
+    entry's ``material``."""
+    from sph.materials.wave_speed import reference_wave_speeds
+
+    return reference_wave_speeds({**library.material(spec["material"]), "name": spec["material"]})
+
+
+def _bulk_modulus_matched_to(params, inputs, spec, library):
+    """K = rho c^2 of another material at its reference state (its bulk density and
+    distention, through the EOS and P-alpha code): with it as A of a Tillotson material of
+    that bulk density, both start with the same bulk sound speed."""
+    return _elastic_match(spec, library)["bulk_modulus"]
+
+
+def _shear_modulus_at_poisson_ratio_of(params, inputs, spec, library):
+    """G = K G_m / K_m: this material's bulk modulus times the G/K ratio of another material
+    (the entry's ``material``), i.e. the same Poisson ratio."""
+    other = library.material(spec["material"])
+    return params["bulk_modulus"] * other["shear_modulus"] / other["bulk_modulus"]
+
+
 DERIVATIONS = {
+    "bulk_modulus_matched_to": _bulk_modulus_matched_to,
+    "shear_modulus_at_poisson_ratio_of": _shear_modulus_at_poisson_ratio_of,
     "bulk_modulus_from_young_poisson": _bulk_modulus_from_young_poisson,
     "shear_modulus_from_young_poisson": _shear_modulus_from_young_poisson,
     "distention_of_sphere": _distention_of_sphere,
@@ -173,6 +197,7 @@ class _LibraryLoader:
         self.done: dict[str, dict] = {}
         self.descriptions: dict[str, str] = {}
         self.active: list[str] = []
+        self.same_as: dict[str, dict[str, str]] = {}
 
     def value(self, material: str, key: str) -> float:
         if material not in self.raw:
@@ -278,26 +303,30 @@ class _LibraryLoader:
             if material:
                 return self.value(material, ref_key)
             if ref_key in record:
+                self.same_as.setdefault(self.active[-1], {})[key] = ref_key
                 return record[ref_key]
             reasons[key] = f"same_as {ref!r}: not set in this material"
             return None
         try:
-            return DERIVATIONS[entry["derive"]](record, inputs, entry, self.value)
+            return DERIVATIONS[entry["derive"]](record, inputs, entry, self)
         except KeyError as exc:
             reasons[key] = f"derive {entry['derive']!r} needs {exc.args[0]!r}"
             return None
 
 
-def load_library(path=_LIBRARY_FILE) -> tuple[dict, dict]:
-    """``(materials, descriptions)`` from a library file (default: the shipped
-    ``library.yaml``); ``ValueError`` naming the material and key for any bad entry."""
+def load_library(path=_LIBRARY_FILE) -> tuple[dict, dict, dict]:
+    """``(materials, descriptions, same_as)`` from a library file (default: the shipped
+    ``library.yaml``); ``same_as[material][key]`` names the parameter of the same material
+    that ``key`` is written equal to. ``ValueError`` naming the material and key for any
+    bad entry."""
     with open(path, encoding="utf-8") as stream:
         data = load_yaml(stream)
     loader = _LibraryLoader(data or {})
     for name in loader.raw:
         loader.material(name)
     order = list(loader.raw)
-    return ({n: loader.done[n] for n in order}, {n: loader.descriptions[n] for n in order})
+    return ({n: loader.done[n] for n in order}, {n: loader.descriptions[n] for n in order},
+            loader.same_as)
 
 
 
@@ -396,11 +425,28 @@ def _check_physical(rec: dict, name: str) -> None:
         fail("density_floor_fraction", "in [0, 1)")
 
 
+def _follow_overrides(record: dict, name: str, overridden: set) -> None:
+    """A parameter the library writes ``same_as`` another of the same material (bulk_modulus
+    = tillotson_A, ...) follows an override of that one unless it is overridden itself, so
+    an override cannot leave the two inconsistent."""
+    links = SAME_AS.get(name, {})
+    changed = True
+    while changed:
+        changed = False
+        for key, ref in links.items():
+            if key not in overridden and ref in overridden and record[key] != record[ref]:
+                record[key] = record[ref]
+                record["source"][key] = f"override (same_as {ref})"
+                overridden = overridden | {key}
+                changed = True
+
+
 def resolve_material(name: str, overrides: dict | None = None) -> dict:
     """A copy of library material ``name`` with ``overrides`` applied and checked.
 
     ``overrides`` maps parameter names (:data:`sph.materials.PARAMETERS`) or model keys to
-    values; an overridden value's source becomes ``"override"``. The returned record has a
+    values; an overridden value's source becomes ``"override"``, and a parameter written
+    ``same_as`` an overridden one follows it (source ``"override (same_as KEY)"``). The returned record has a
     ``"name"`` key and is ready for :class:`sph.materials.MaterialTable`. Raises
     ``ValueError`` naming the material and key for an unknown material or key, a value of
     the wrong type, or an unphysical value.
@@ -421,6 +467,7 @@ def resolve_material(name: str, overrides: dict | None = None) -> dict:
             value = _number(key, value, name)
         record[key] = value
         record["source"][key] = "override"
+    _follow_overrides(record, name, set(overrides or {}))
     _check_physical(record, name)
     record["name"] = name
     return record
@@ -456,4 +503,6 @@ def parameter_tables_markdown() -> str:
 
 MATERIALS: dict[str, dict]
 DESCRIPTIONS: dict[str, str]
-MATERIALS, DESCRIPTIONS = load_library()
+#: per material, {key: other key of the same material it is written ``same_as``}
+SAME_AS: dict[str, dict[str, str]]
+MATERIALS, DESCRIPTIONS, SAME_AS = load_library()

@@ -37,6 +37,7 @@ citations:
   GYPSUM_K: "K = E / (3 (1 - 2 nu)) with E = 5.3e11 dyn/cm^2 = 53 GPa ({J15_GYPSUM}) and nu = 0.25 ASSUMED"
   RUBBER_SI: "reference/numbers.md SI variant of {GMS01}: E = 1e7 Pa, nu = 0.3975"
   RUBBER_RINGS: "miluphcuda material_data/rubber_rings.cfg ({GMS01}, dimensionless units)"
+  QSTAR_CONSISTENT: "MODELLING CHOICE (ASSUMED; {J15_QSTAR} gives rho = 1.3 g/cm^3, alpha_0 = 1 and no EOS for the non-crushing targets): one body for the four target types, the matrix of targets 3-4 (basalt Tillotson shape constants and energies) with the bulk modulus those targets have at 1300 kg/m^3 before any crushing, so all four start with the same bulk elastic wave speed (docs/materials.md, 'The four Q* targets')"
   REGOLITH_SOFT: "Murnaghan with a soft bulk modulus ({REGOLITH}): the cliff collapse is quasi-static, so a low sound speed keeps time steps long"
 
 materials:
@@ -332,8 +333,8 @@ materials:
       damage_model: {value: none, source: "{J15_QSTAR}: fully damaged target, no tensile strength"}
     parameters:
       rho0: {value: 1300.0, unit: "kg/m^3", source: "{J15_QSTAR}: rho = 1.3 g/cm^3 and no crushing (alpha_0 = 1), so the matrix density is the bulk density"}
-      tillotson_A: {same_as: basalt.tillotson_A, unit: "Pa", source: "PROXY ({QSTAR_MATRIX_NOTE}): {BA99_TILL_BASALT}"}
-      tillotson_B: {same_as: basalt.tillotson_B, unit: "Pa", source: "PROXY ({QSTAR_MATRIX_NOTE}): {BA99_TILL_BASALT}"}
+      tillotson_A: {derive: bulk_modulus_matched_to, material: qstar_target_3, unit: "Pa", source: "{QSTAR_CONSISTENT}: A = K = rho c^2 of qstar_target_3 at its reference state"}
+      tillotson_B: {same_as: tillotson_A, unit: "Pa", source: "{QSTAR_CONSISTENT}: B/A = 1 as for basalt ({BA99_TILL_BASALT})"}
       tillotson_E0: {same_as: basalt.tillotson_E0, unit: "J/kg", source: "PROXY ({QSTAR_MATRIX_NOTE}): {BA99_TILL_BASALT}"}
       tillotson_Eiv: {same_as: basalt.tillotson_Eiv, unit: "J/kg", source: "PROXY ({QSTAR_MATRIX_NOTE}): {BA99_TILL_BASALT}"}
       tillotson_Ecv: {same_as: basalt.tillotson_Ecv, unit: "J/kg", source: "PROXY ({QSTAR_MATRIX_NOTE}): {BA99_TILL_BASALT}"}
@@ -342,7 +343,7 @@ materials:
       tillotson_alpha: {same_as: basalt.tillotson_alpha, unit: "1", source: "PROXY ({QSTAR_MATRIX_NOTE}): {BA99_TILL_BASALT}"}
       tillotson_beta: {same_as: basalt.tillotson_beta, unit: "1", source: "PROXY ({QSTAR_MATRIX_NOTE}): {BA99_TILL_BASALT}"}
       bulk_modulus: {same_as: tillotson_A, unit: "Pa", source: "{A_IS_K}"}
-      shear_modulus: {same_as: basalt.shear_modulus, unit: "Pa", source: "ASSUMED basalt value, {BA99_BERN_BASALT}"}
+      shear_modulus: {derive: shear_modulus_at_poisson_ratio_of, material: qstar_target_3, unit: "Pa", source: "{QSTAR_CONSISTENT}: G = K G_s / K_s, the Poisson ratio (0.17) of the basalt matrix of qstar_target_3 ({BA99_BERN_BASALT}: G_s = 22.7 GPa); the Carroll & Holt scaling of both moduli by the same factor"}
       limiting_strength_Y_M: {value: 3.5e9, unit: "Pa", source: "{J15_QSTAR}: Y_M = 3.5 GPa in all cases"}
       damaged_friction_mu_d: {value: 0.8, unit: "1", source: "{J15_QSTAR}: mu_d = 0.8 in all cases"}
       melt_energy_u_melt: {same_as: basalt.melt_energy_u_melt, unit: "J/kg", source: "ASSUMED basalt value, {BA99_BERN_BASALT}: 3.4e10 erg/g"}
@@ -359,8 +360,8 @@ materials:
       damage_model: {value: none, source: "{J15_QSTAR}: fully damaged target, no tensile strength"}
     parameters:
       rho0: {value: 1300.0, unit: "kg/m^3", source: "{J15_QSTAR}: rho = 1.3 g/cm^3 and no crushing (alpha_0 = 1), so the matrix density is the bulk density"}
-      tillotson_A: {same_as: basalt.tillotson_A, unit: "Pa", source: "PROXY ({QSTAR_MATRIX_NOTE}): {BA99_TILL_BASALT}"}
-      tillotson_B: {same_as: basalt.tillotson_B, unit: "Pa", source: "PROXY ({QSTAR_MATRIX_NOTE}): {BA99_TILL_BASALT}"}
+      tillotson_A: {derive: bulk_modulus_matched_to, material: qstar_target_3, unit: "Pa", source: "{QSTAR_CONSISTENT}: A = K = rho c^2 of qstar_target_3 at its reference state"}
+      tillotson_B: {same_as: tillotson_A, unit: "Pa", source: "{QSTAR_CONSISTENT}: B/A = 1 as for basalt ({BA99_TILL_BASALT})"}
       tillotson_E0: {same_as: basalt.tillotson_E0, unit: "J/kg", source: "PROXY ({QSTAR_MATRIX_NOTE}): {BA99_TILL_BASALT}"}
       tillotson_Eiv: {same_as: basalt.tillotson_Eiv, unit: "J/kg", source: "PROXY ({QSTAR_MATRIX_NOTE}): {BA99_TILL_BASALT}"}
       tillotson_Ecv: {same_as: basalt.tillotson_Ecv, unit: "J/kg", source: "PROXY ({QSTAR_MATRIX_NOTE}): {BA99_TILL_BASALT}"}
@@ -369,7 +370,7 @@ materials:
       tillotson_alpha: {same_as: basalt.tillotson_alpha, unit: "1", source: "PROXY ({QSTAR_MATRIX_NOTE}): {BA99_TILL_BASALT}"}
       tillotson_beta: {same_as: basalt.tillotson_beta, unit: "1", source: "PROXY ({QSTAR_MATRIX_NOTE}): {BA99_TILL_BASALT}"}
       bulk_modulus: {same_as: tillotson_A, unit: "Pa", source: "{A_IS_K}"}
-      shear_modulus: {same_as: basalt.shear_modulus, unit: "Pa", source: "ASSUMED basalt value, {BA99_BERN_BASALT}"}
+      shear_modulus: {derive: shear_modulus_at_poisson_ratio_of, material: qstar_target_3, unit: "Pa", source: "{QSTAR_CONSISTENT}: G = K G_s / K_s, the Poisson ratio (0.17) of the basalt matrix of qstar_target_3 ({BA99_BERN_BASALT}: G_s = 22.7 GPa); the Carroll & Holt scaling of both moduli by the same factor"}
       cohesion_Y0: {value: 0.0, unit: "Pa", source: "{J15_QSTAR}: no cohesion"}
       internal_friction_mu_i: {value: 0.8, unit: "1", source: "= mu_d: with Y_0 = 0 and mu_i = mu_d, Y_i >= Y_d = mu_d P and eq. 6 gives the fully damaged friction law whatever the damage field ({J15}, eqs. 3-6)"}
       limiting_strength_Y_M: {value: 3.5e9, unit: "Pa", source: "{J15_QSTAR}: Y_M = 3.5 GPa in all cases"}
@@ -457,6 +458,62 @@ materials:
       crush_n1: {same_as: pumice.crush_n1, unit: "1", source: "{J09_PUMICE}"}
       crush_n2: {same_as: pumice.crush_n2, unit: "1", source: "{J09_PUMICE}"}
       porous_sound_speed: {derive: porous_sound_speed_half_matrix, unit: "m/s", source: "ASSUMED 0.5 sqrt(A/rho0) of the matrix, the ratio of the gypsum's measured c_l ~ 2 km/s ({J15_GYPSUM}) to its matrix sqrt(K/rho0)"}
+      vaporisation_energy: {same_as: tillotson_Ecv, unit: "J/kg", source: "{ECV_VAPOUR}"}
+
+  qstar_target_1_stiff:
+    description: "Jutzi (2015) Q* target 1, stiff variant (basalt Tillotson A, B at the 1300 kg/m^3 bulk density, 1.7x the elastic wave speed of targets 3-4): no friction, no crushing, no cohesion"
+    models:
+      eos: {value: tillotson, source: "ASSUMED Tillotson (Jutzi 2015 does not give the matrix EOS)"}
+      yield_model: {value: none, source: "{J15_QSTAR}: target 1 is purely hydrodynamic"}
+      friction_law: {value: constant, source: "{J15}, eq. 9 (constant mu_d unless indicated otherwise)"}
+      porosity_model: {value: none, source: "{J15_QSTAR}: no crushing"}
+      damage_model: {value: none, source: "{J15_QSTAR}: fully damaged target, no tensile strength"}
+    parameters:
+      rho0: {value: 1300.0, unit: "kg/m^3", source: "{J15_QSTAR}: rho = 1.3 g/cm^3 and no crushing (alpha_0 = 1), so the matrix density is the bulk density"}
+      tillotson_A: {same_as: basalt.tillotson_A, unit: "Pa", source: "PROXY ({QSTAR_MATRIX_NOTE}): {BA99_TILL_BASALT}"}
+      tillotson_B: {same_as: basalt.tillotson_B, unit: "Pa", source: "PROXY ({QSTAR_MATRIX_NOTE}): {BA99_TILL_BASALT}"}
+      tillotson_E0: {same_as: basalt.tillotson_E0, unit: "J/kg", source: "PROXY ({QSTAR_MATRIX_NOTE}): {BA99_TILL_BASALT}"}
+      tillotson_Eiv: {same_as: basalt.tillotson_Eiv, unit: "J/kg", source: "PROXY ({QSTAR_MATRIX_NOTE}): {BA99_TILL_BASALT}"}
+      tillotson_Ecv: {same_as: basalt.tillotson_Ecv, unit: "J/kg", source: "PROXY ({QSTAR_MATRIX_NOTE}): {BA99_TILL_BASALT}"}
+      tillotson_a: {same_as: basalt.tillotson_a, unit: "1", source: "PROXY ({QSTAR_MATRIX_NOTE}): {BA99_TILL_BASALT}"}
+      tillotson_b: {same_as: basalt.tillotson_b, unit: "1", source: "PROXY ({QSTAR_MATRIX_NOTE}): {BA99_TILL_BASALT}"}
+      tillotson_alpha: {same_as: basalt.tillotson_alpha, unit: "1", source: "PROXY ({QSTAR_MATRIX_NOTE}): {BA99_TILL_BASALT}"}
+      tillotson_beta: {same_as: basalt.tillotson_beta, unit: "1", source: "PROXY ({QSTAR_MATRIX_NOTE}): {BA99_TILL_BASALT}"}
+      bulk_modulus: {same_as: tillotson_A, unit: "Pa", source: "{A_IS_K}"}
+      shear_modulus: {same_as: basalt.shear_modulus, unit: "Pa", source: "ASSUMED basalt value, {BA99_BERN_BASALT}"}
+      limiting_strength_Y_M: {value: 3.5e9, unit: "Pa", source: "{J15_QSTAR}: Y_M = 3.5 GPa in all cases"}
+      damaged_friction_mu_d: {value: 0.8, unit: "1", source: "{J15_QSTAR}: mu_d = 0.8 in all cases"}
+      melt_energy_u_melt: {same_as: basalt.melt_energy_u_melt, unit: "J/kg", source: "ASSUMED basalt value, {BA99_BERN_BASALT}: 3.4e10 erg/g"}
+      alpha_0: {value: 1.0, unit: "1", source: "{J15_QSTAR}: 'no crushing' targets have alpha_0 = 1"}
+      vaporisation_energy: {same_as: tillotson_Ecv, unit: "J/kg", source: "{ECV_VAPOUR}"}
+
+  qstar_target_2_stiff:
+    description: "Jutzi (2015) Q* target 2, stiff variant (basalt Tillotson A, B at the 1300 kg/m^3 bulk density, 1.7x the elastic wave speed of targets 3-4): friction, no crushing, no cohesion"
+    models:
+      eos: {value: tillotson, source: "ASSUMED Tillotson (Jutzi 2015 does not give the matrix EOS)"}
+      yield_model: {value: pressure_dependent, source: "{J15}, eqs. 3-6 (pressure-dependent yield)"}
+      friction_law: {value: constant, source: "{J15}, eq. 9 (constant mu_d unless indicated otherwise)"}
+      porosity_model: {value: none, source: "{J15_QSTAR}: no crushing"}
+      damage_model: {value: none, source: "{J15_QSTAR}: fully damaged target, no tensile strength"}
+    parameters:
+      rho0: {value: 1300.0, unit: "kg/m^3", source: "{J15_QSTAR}: rho = 1.3 g/cm^3 and no crushing (alpha_0 = 1), so the matrix density is the bulk density"}
+      tillotson_A: {same_as: basalt.tillotson_A, unit: "Pa", source: "PROXY ({QSTAR_MATRIX_NOTE}): {BA99_TILL_BASALT}"}
+      tillotson_B: {same_as: basalt.tillotson_B, unit: "Pa", source: "PROXY ({QSTAR_MATRIX_NOTE}): {BA99_TILL_BASALT}"}
+      tillotson_E0: {same_as: basalt.tillotson_E0, unit: "J/kg", source: "PROXY ({QSTAR_MATRIX_NOTE}): {BA99_TILL_BASALT}"}
+      tillotson_Eiv: {same_as: basalt.tillotson_Eiv, unit: "J/kg", source: "PROXY ({QSTAR_MATRIX_NOTE}): {BA99_TILL_BASALT}"}
+      tillotson_Ecv: {same_as: basalt.tillotson_Ecv, unit: "J/kg", source: "PROXY ({QSTAR_MATRIX_NOTE}): {BA99_TILL_BASALT}"}
+      tillotson_a: {same_as: basalt.tillotson_a, unit: "1", source: "PROXY ({QSTAR_MATRIX_NOTE}): {BA99_TILL_BASALT}"}
+      tillotson_b: {same_as: basalt.tillotson_b, unit: "1", source: "PROXY ({QSTAR_MATRIX_NOTE}): {BA99_TILL_BASALT}"}
+      tillotson_alpha: {same_as: basalt.tillotson_alpha, unit: "1", source: "PROXY ({QSTAR_MATRIX_NOTE}): {BA99_TILL_BASALT}"}
+      tillotson_beta: {same_as: basalt.tillotson_beta, unit: "1", source: "PROXY ({QSTAR_MATRIX_NOTE}): {BA99_TILL_BASALT}"}
+      bulk_modulus: {same_as: tillotson_A, unit: "Pa", source: "{A_IS_K}"}
+      shear_modulus: {same_as: basalt.shear_modulus, unit: "Pa", source: "ASSUMED basalt value, {BA99_BERN_BASALT}"}
+      cohesion_Y0: {value: 0.0, unit: "Pa", source: "{J15_QSTAR}: no cohesion"}
+      internal_friction_mu_i: {value: 0.8, unit: "1", source: "= mu_d: with Y_0 = 0 and mu_i = mu_d, Y_i >= Y_d = mu_d P and eq. 6 gives the fully damaged friction law whatever the damage field ({J15}, eqs. 3-6)"}
+      limiting_strength_Y_M: {value: 3.5e9, unit: "Pa", source: "{J15_QSTAR}: Y_M = 3.5 GPa in all cases"}
+      damaged_friction_mu_d: {value: 0.8, unit: "1", source: "{J15_QSTAR}: mu_d = 0.8 in all cases"}
+      melt_energy_u_melt: {same_as: basalt.melt_energy_u_melt, unit: "J/kg", source: "ASSUMED basalt value, {BA99_BERN_BASALT}: 3.4e10 erg/g"}
+      alpha_0: {value: 1.0, unit: "1", source: "{J15_QSTAR}: 'no crushing' targets have alpha_0 = 1"}
       vaporisation_energy: {same_as: tillotson_Ecv, unit: "J/kg", source: "{ECV_VAPOUR}"}
 
   ideal_gas:

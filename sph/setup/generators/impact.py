@@ -56,8 +56,10 @@ defaults): materials ``target``/``projectile``, ``strength/damage/porosity.enabl
 ``gravity.self_gravity: true``, ``density: continuity``, and the stop rule: the settling
 criterion (:mod:`sph.settling`) with ``t_min = t_contact + 2 R_t / c`` plus a hard maximum
 ``stop.t_end = t_contact + t_end_crossing_times R_t / c`` (default 40 crossing times,
-~900 s for R_t = 100 km: Jutzi 2015 shows t = 800 s), ``c`` the target's sound speed
-(porous elastic speed for porous targets, else sqrt(K / rho_0)). ``time.dt_min`` is set to
+~1500 s for R_t = 100 km: Jutzi 2015 shows t = 800 s), ``c`` the target's bulk elastic wave
+speed at its reference state (:func:`sound_speed`, through the EOS and, for porous targets,
+the elastic P-alpha law at alpha_0: 2679 m/s for all four Q* targets), and the settling
+window ``5 R_t / c``. ``time.dt_min`` is set to
 1e-6 of the Courant time of one spacing, so a collapsing step stops the run with a
 named failure. SI units throughout.
 """
@@ -139,11 +141,12 @@ def _bulk_density(record) -> float:
 
 
 def sound_speed(record) -> float:
-    """Target sound speed for the time scales (m/s): porous c_e, else sqrt(K / rho_0)."""
-    if record.get("alpha_0", 1.0) > 1.0 and record.get("porous_sound_speed", 0.0) > 0.0:
-        return float(record["porous_sound_speed"])
-    k = record.get("bulk_modulus") or record.get("tillotson_A") or record.get("murnaghan_K0")
-    return math.sqrt(float(k) / float(record["rho0"]))
+    """Target sound speed for every derived time scale (m/s): the bulk elastic wave speed of
+    the material at its reference state, through its EOS and, for porous materials, the
+    elastic P-alpha law at alpha_0 (:func:`sph.materials.wave_speed.reference_wave_speeds`),
+    so an override of any EOS or porosity parameter moves all of them."""
+    from sph.materials.wave_speed import reference_wave_speeds
+    return reference_wave_speeds(record)["bulk_sound_speed"]
 
 
 def geometry(params: dict, rho_t: float, rho_p: float) -> dict:
