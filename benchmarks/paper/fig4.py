@@ -34,6 +34,16 @@ LOWRES_3000 = {"hydro": 0.64, "friction": 0.82, "friction_crushing": 0.91,
                "friction_crushing_cohesion": 0.91}   # benchmarks/impact/fig4_lowres.json
 
 
+def _cpu_model() -> str:
+    try:
+        for line in open("/proc/cpuinfo"):
+            if line.startswith("model name"):
+                return line.split(":", 1)[1].strip()
+    except OSError:
+        pass
+    return platform.processor() or platform.machine()
+
+
 def sh(cmd, log):
     start = time.perf_counter()
     with open(log, "w") as f:
@@ -90,7 +100,7 @@ def main(argv=None):
                                               "M_lr_over_M_tot_nbody")}), flush=True)
         json.dump({"benchmark": "Jutzi 2015 Fig. 4 geometry (R_t = 100 km, R_p = 27 km, 3 km/s, 45 deg)",
                    "units": "SI",
-                   "machine": {"cpu": "Intel Xeon (shared 2-core development machine)",
+                   "machine": {"cpu": _cpu_model() + " (shared 2-core development machine)",
                                "platform": platform.platform(), "nproc": os.cpu_count(),
                                "numba_threads": os.environ.get("NUMBA_NUM_THREADS"),
                                "note": "shared with other agents' jobs; wall times vary"},
