@@ -1,6 +1,6 @@
 """Built-in material library: every entry resolves, every value is cited, overrides checked.
 
-Published figures (reference/numbers.md) are checked exactly or to the stated rounding.
+Published figures (docs/references.md) are checked exactly or to the stated rounding.
 """
 from __future__ import annotations
 
@@ -166,7 +166,7 @@ def test_unknown_material_raises():
         resolve_material("no_such_rock")
 
 
-# --- published figures (reference/numbers.md) ------------------------------------------------
+# --- published figures (docs/references.md) ------------------------------------------------
 
 def test_basalt_benz_asphaug_1999():
     m = MATERIALS["basalt"]

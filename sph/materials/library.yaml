@@ -23,7 +23,7 @@ citations:
   J15_GYPSUM: "{J15}, sec. 2.3.2 (gypsum, Okamoto & Arakawa 2009)"
   J15_CLIFF: "{J15}, sec. 2.3.1 (Jop et al. 2006 values)"
   J15_QSTAR: "{J15}, sec. 3.2"
-  J09_PUMICE: "Jutzi et al. 2009 pumice crush curve, as in the miluphcuda documentation (reference/numbers.md; check)"
+  J09_PUMICE: "Jutzi et al. 2009 pumice crush curve, as in the miluphcuda documentation (docs/references.md; check)"
   SPHERAL_PUMICE: "Spheral src/SolidMaterial/MaterialPropertiesLib.py 'pumice' (basalt Tillotson constants, rho0 = 2.327 g/cm^3; check)"
   SPHERAL_NYLON: "Spheral src/SolidMaterial/MaterialPropertiesLib.py 'nylon' (cgs; the Tillotson constants of lucite, sphlatch param/tillotson_cgs.txt mat=6; check)"
   REGOLITH: "miluphcuda material_data/Regolith.cfg (Murnaghan granular regolith)"
@@ -35,7 +35,7 @@ citations:
   PUMICE_STRENGTH: "{J15_QSTAR}, target 4 ('an intact porous body, similar to pumice'); not a pumice measurement (check)"
   GYPSUM_PROXY: "no gypsum Tillotson set published; basalt shape constants ASSUMED"
   GYPSUM_K: "K = E / (3 (1 - 2 nu)) with E = 5.3e11 dyn/cm^2 = 53 GPa ({J15_GYPSUM}) and nu = 0.25 ASSUMED"
-  RUBBER_SI: "reference/numbers.md SI variant of {GMS01}: E = 1e7 Pa, nu = 0.3975"
+  RUBBER_SI: "docs/references.md SI variant of {GMS01}: E = 1e7 Pa, nu = 0.3975"
   RUBBER_RINGS: "miluphcuda material_data/rubber_rings.cfg ({GMS01}, dimensionless units)"
   QSTAR_CONSISTENT: "MODELLING CHOICE (ASSUMED; {J15_QSTAR} gives rho = 1.3 g/cm^3, alpha_0 = 1 and no EOS for the non-crushing targets): one body for the four target types, the matrix of targets 3-4 (basalt Tillotson shape constants and energies) with the bulk modulus those targets have at 1300 kg/m^3 before any crushing, so all four start with the same bulk elastic wave speed (docs/materials.md, 'The four Q* targets')"
   REGOLITH_SOFT: "Murnaghan with a soft bulk modulus ({REGOLITH}): the cliff collapse is quasi-static, so a low sound speed keeps time steps long"
@@ -125,7 +125,7 @@ materials:
       cohesion_Y0: {value: 1.0e9, unit: "Pa", source: "{ICE_BERN}: 1e10 dyn/cm^2; miluphcuda Ice.cfg"}
       limiting_strength_Y_M: {value: 1.0e9, unit: "Pa", source: "= cohesion_Y0 (as for basalt, {J15}, sec. 3.1)"}
       melt_energy_u_melt: {value: 7.0e5, unit: "J/kg", source: "{ICE_BERN}: 7e9 erg/g"}
-      weibull_k: {value: 1.28e38, unit: "1/m^3", source: "{ICE_BERN}: 1.28e32 cm^-3 (miluphcuda Ice.cfg: 1e38 m^-3; numbers.md: 1.4e38 m^-3; check)"}
+      weibull_k: {value: 1.28e38, unit: "1/m^3", source: "{ICE_BERN}: 1.28e32 cm^-3 (miluphcuda Ice.cfg: 1e38 m^-3; docs/references.md: 1.4e38 m^-3; check)"}
       weibull_m: {value: 9.57, unit: "1", source: "{ICE_BERN} (miluphcuda Ice.cfg: 9.6; check)"}
       crack_speed_fraction: {value: 0.4, unit: "1", source: "{BA94_CRACK}"}
       vaporisation_energy: {same_as: tillotson_Ecv, unit: "J/kg", source: "{ECV_VAPOUR}"}
@@ -526,4 +526,4 @@ materials:
       damage_model: {value: none, source: "no fracture for a gas"}
     parameters:
       rho0: {value: 1.0, unit: "kg/m^3", source: "nominal reference density (unused by the ideal-gas EOS)"}
-      gamma: {value: 1.6666666666666667, unit: "1", source: "monatomic ideal gas (Sedov-Taylor xi_0 = 1.152, reference/numbers.md)"}
+      gamma: {value: 1.6666666666666667, unit: "1", source: "monatomic ideal gas (Sedov-Taylor xi_0 = 1.152, docs/references.md)"}
