@@ -34,6 +34,44 @@ def test_sod_converges_to_exact_riemann_solution(run_scene_cached):
     assert errors[400] < 0.75 * errors[200]
 
 
+def velocity_total_variation_excess(snapshot_path, x_range=(-0.5, 0.5)):
+    """Total variation of the SPH velocity in x_range beyond that of the exact solution.
+
+    The exact Sod velocity rises monotonically through the rarefaction to u* = 0.92745,
+    stays flat to the shock and drops to 0 there: its total variation is 2 u*. Every
+    post-shock (and post-rarefaction) oscillation of amplitude a adds 2 a, so the excess,
+    relative to 2 u*, measures the ringing that the artificial viscosity must damp.
+    """
+    from sph.analysis.analytic import riemann_exact
+    particles, attrs = read_snapshot(snapshot_path)
+    order = np.argsort(particles.position[:, 0])
+    x = particles.position[order, 0]
+    v = particles.velocity[order, 0]
+    sel = (x > x_range[0]) & (x < x_range[1])
+    _, v_exact, _ = riemann_exact(x[sel], float(attrs["time"]), (1.0, 0.0, 1.0),
+                                  (0.125, 0.0, 0.1), 1.4)
+    exact = np.sum(np.abs(np.diff(v_exact)))
+    return float((np.sum(np.abs(np.diff(v[sel]))) - exact) / exact)
+
+
+def test_sod_artificial_viscosity_damps_post_shock_oscillations(run_scene_cached):
+    """The linear AV term (alpha) damps the velocity oscillations behind the shock and the
+    rarefaction; the L1 density error alone does not see it (with alpha halved it is even
+    smaller: 0.0091 / 0.0053 at 200 / 400 particles, because the quadratic beta term still
+    holds the shock).
+
+    Measured, total variation of v in |x| < 0.5 beyond the exact 2 u* (relative): scene
+    alpha = 1: 2.8 % (200 particles left of the interface), 3.6 % (400), 3.0 % (800);
+    alpha = 0.5 (beta = 2 kept): 9.8 %, 6.6 %, 5.9 % -- with alpha halved the region
+    between contact and shock rings (0.035 of u* there against 0.0 with alpha = 1).
+    Bound 5 %: 40 % above the worst alpha = 1 value and below every alpha = 0.5 one, so
+    this check fails when alpha is halved (checked: 9.8 % and 6.6 %, both > 5 %).
+    """
+    for n in (200, 400):
+        _, out = run_scene_cached("sod", SOD_QUIET + [f"initial_conditions.parameters.n_left={n}"])
+        assert velocity_total_variation_excess(str(out / "final.h5")) < 0.05, n
+
+
 def test_sod_conservation(run_scene_cached):
     summary, _ = run_scene_cached("sod", SOD_QUIET + ["initial_conditions.parameters.n_left=400"])
     # pairwise-antisymmetric forces: momentum conserved to round-off (1e-16 x N x steps)
@@ -59,15 +97,15 @@ def sedov_peak_radius(particles):
 
 
 def test_sedov_shock_radius(run_scene_cached):
-    """Shock radius against R = 1.152 (E t^2 / rho)^(1/5) (gamma = 5/3), within 5 %.
+    """Shock radius against R = 1.152 (E t^2 / rho)^(1/5) (gamma = 5/3), within 5 %, at the
+    scene's defaults (32^3 particles: a user running `sph run sedov` gets this accuracy).
 
     The shock is located at the peak of the averaged density profile. SPH spreads the
     shock over ~2h and its density peak trails the true front: measured 0.952 R at
-    32^3 particles (0.93-0.95 R from 20^3 to 32^3, see benchmarks/README.md), so 32^3 is
+    32^3 particles (0.90-0.93 R at 16^3-24^3, see benchmarks/README.md), so 32^3 is
     the smallest lattice that meets the 5 % goal.
     """
-    summary, out = run_scene_cached("sedov", ["output.snapshots=false",
-                                              "initial_conditions.parameters.n_per_side=32"])
+    summary, out = run_scene_cached("sedov", ["output.snapshots=false"])
     particles, attrs = read_snapshot(str(out / "final.h5"))
     r_peak, _ = sedov_peak_radius(particles)
     r_exact = sedov_shock_radius(1.0, 1.0, float(attrs["time"]), 5.0 / 3.0)

@@ -3,8 +3,8 @@
 ``last_good.h5`` and reports ``termination = "unstable: ..."``.
 
 The ``extreme`` tests are quick versions of the extreme-case suite
-(benchmarks/extreme/run_extreme.py runs the full set): each case either runs to its stop
-with bounded conservation errors or stops cleanly with a named failure.
+(benchmarks/extreme/run_extreme.py runs the full set): each case is documented to run
+stably, and must: it reaches its step limit with bounded conservation errors.
 """
 import json
 import os
@@ -136,7 +136,6 @@ def test_cli_exit_code_for_an_unstable_run(tmp_path):
 def extreme_cases():
     """name -> --set list; the full-resolution suite is benchmarks/extreme/run_extreme.py."""
     from pathlib import Path
-    import yaml
     folder = Path(__file__).resolve().parent.parent / "sph" / "scenes"
     return {p.stem: p for p in sorted(folder.glob("extreme_*.yaml"))}
 
@@ -144,19 +143,29 @@ def extreme_cases():
 @pytest.mark.extreme
 @pytest.mark.parametrize("name", sorted(extreme_cases()))
 def test_extreme_case_quick(tmp_path, name):
+    """The outcome the suite documents (benchmarks/extreme/README.md,
+    docs/impact_and_stability.md): every one of the eight cases runs stably -- at
+    n_target = 1000 each reaches its stop with |energy error| <= 2e-4, momentum error
+    <= 4e-5 and angular momentum error <= 8e-3. None is documented to stop with a named
+    failure, so a run that stops as unstable fails here (with the check's message).
+
+    Quick version (300 target particles, 40 steps; measured: each ends at max_steps, |energy
+    error| <= 1.7e-4 (head_on), momentum <= 4.7e-6 (the tree gravity of the 500 km target and
+    the tiny projectile), angular momentum <= 2.0e-3): bounds 1e-3 on energy (the suite's
+    2e-4 to the stop, with room for a coarser run), 1e-4 on momentum, 1e-2 on angular
+    momentum (the suite's 8e-3: deviatoric forces are not central, tree gravity is not
+    antisymmetric), mass to round-off.
+    """
     from sph.run import run_scene
     from sph.scene import load_scene
     scene = load_scene(str(extreme_cases()[name]), [
         "impact.n_target=300", "stop.max_steps=40", "output.snapshots=false"])
     summary = run_scene(scene, str(tmp_path))
-    term = summary["termination"]
-    if term.startswith("unstable: "):
-        assert os.path.exists(tmp_path / "last_good.h5")
-        assert re.match(r"unstable: [a-z ]+: particle \d+ \(id \d+, material \w+", term)
-    else:
-        assert term in ("t_end", "max_steps") or term.startswith("settled: ")
-        # tree gravity is not antisymmetric: momentum to its force error, relative to
-        # sum m |v|, which is small for a tiny projectile or a slow, heavy target
-        assert summary["momentum_error"] < 1e-3
-        assert abs(summary["energy_error"]) < 0.05
-        assert summary["mass_error"] < 1e-12      # the sum order changes with re-sorting
+    # 40 steps end long before t_end or settling: the run must be stopped by max_steps
+    assert summary["termination"] == "max_steps", summary["termination"]
+    assert summary["steps"] == 40
+    assert not os.path.exists(tmp_path / "last_good.h5")
+    assert abs(summary["energy_error"]) < 1e-3
+    assert summary["momentum_error"] < 1e-4
+    assert abs(summary["angular_momentum_error"]) < 1e-2
+    assert summary["mass_error"] < 1e-12      # the sum order changes with re-sorting

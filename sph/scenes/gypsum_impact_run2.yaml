@@ -1,5 +1,5 @@
 name: gypsum_impact_run2
-description: Okamoto & Arakawa (2009) run 2 (Jutzi 2015 Table 1) - nylon projectile on a porous gypsum sphere, M_t = 8.44 g, D = 25.5 mm, V_i = 3300.0 m/s; published m_l/M_t = 0.281, V_a = 5.00 m/s.
+description: Okamoto & Arakawa (2009) run 2 (Jutzi 2015 Table 1) - nylon projectile on a porous gypsum sphere, M_t = 8.44 g, D = 25.5 mm, V_i = 3300.0 m/s; published m_l/M_t = 0.281, V_a = 5.00 m/s; measured at these defaults (12000 target particles, k fitted on run 1) 0.288, within the 0.05 goal, ~1-3 min on one core.
 dim: 3
 seed: 2
 kernel: cubic_spline
@@ -25,6 +25,6 @@ initial_conditions:
     target_diameter: 25.5e-3      # m (Table 1)
     impact_speed: 3300.0         # m/s (Table 1)
     specific_energy: 4510.0      # J/kg (Table 1); fixes the projectile mass 2 Q M_t / V_i^2 = 7.0 mg
-    n_target: 1500           # resolution: --set initial_conditions.parameters.n_target=...
+    n_target: 12000          # the resolution the library Weibull k was fitted at (benchmarks/gypsum)
 stop: {t_end: 6.0e-5}
 output: {snapshot_interval: 2.0e-5, diagnostics_interval_steps: 20}

@@ -1,5 +1,5 @@
 name: rubber_rings
-description: Two colliding elastic rubber rings in 2D (Gray, Monaghan & Swift 2001); with artificial stress they bounce and separate intact.
+description: Two colliding elastic rubber rings in 2D (Gray, Monaghan & Swift 2001); with artificial stress they bounce and separate as two intact rings by t = 160 (spacing 0.2, 1120 particles, energy drift 1.7e-6 against the tested 1e-4), ~10-30 s on one core.
 dim: 2
 kernel: cubic_spline
 density: continuity
@@ -12,7 +12,8 @@ materials:
     library: rubber_dimensionless
 initial_conditions:
   generator: rubber_rings
-  parameters: {inner_radius: 3.0, outer_radius: 4.0, separation: 10.0, speed_fraction: 0.059, spacing: 0.1}
+  parameters: {inner_radius: 3.0, outer_radius: 4.0, separation: 10.0, speed_fraction: 0.059, spacing: 0.2}
 time: {courant: 0.3}
-stop: {t_end: 80.0}
-output: {snapshot_interval: 10.0}
+# t_end 160: contact at t ~ 17, the rings rebound and are apart again, moving away, well before 160
+stop: {t_end: 160.0}
+output: {snapshot_interval: 40.0}
