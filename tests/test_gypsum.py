@@ -8,7 +8,7 @@ References and tolerances:
   published Q to 1e-12; initial pressure zero (stress-free start, |P| < 1 Pa);
 * the run reaches t_end with all physics on (strength, damage, porosity);
 * conservation: momentum to 1e-10 of sum m|v| (pairwise forces), mass to rounding, energy to
-  1e-2 of the energy scale (measured ~4e-5 at the default resolution; short, coarse run);
+  1e-2 of the energy scale (measured ~4e-5 at 1500 particles; short, coarse run);
 * bounds: D in [0, 1], alpha in [1, alpha_max] with alpha_max the elastic tension bound
   of the reversible elastic branch (sph.porosity.p_alpha.elastic_tension_distention, ~alpha_0 + 0.01);
   the impact compacts (alpha < alpha_0) and damages (D > 0) the target near the impact
@@ -30,6 +30,8 @@ from sph.materials import SLOT, MaterialTable
 from sph.run import build_simulation, run_scene
 from sph.scene import load_scene
 
+# lowered from the scenes' 12000 target particles and 60 us for speed: these tests check the
+# set-up, bounds and conservation, not Table 1 (that is the slow test at the defaults)
 LOW_RES = ["initial_conditions.parameters.n_target=400", "stop.t_end=8.0e-6",
            "output.snapshots=false"]
 
@@ -118,7 +120,8 @@ def test_library_gypsum_longitudinal_sound_speed_is_2_km_s():
 @pytest.mark.parametrize("run", [1, 2])
 def test_table_1_largest_fragment_at_12000_particles(run, tmp_path):
     """Jutzi (2015) Table 1 within the issue's 0.05 in m_l/M_t, at the calibration resolution
-    (12000 target particles, t = 60 us; ~1-2 min each on 2 cores). Run 1 is the calibration
+    (12000 target particles, t = 60 us: the scenes' defaults; ~1-2 min each on 2 idle cores,
+    13 min on one loaded core). Run 1 is the calibration
     point of the library Weibull k (so it checks that the library still holds the fit);
     run 2 is the prediction (0.288 measured against 0.281). The antipodal speed is checked
     against the paper's simulated 4-5 m/s with 1 m/s of slack (3.99 and 4.95 measured)."""
@@ -126,8 +129,8 @@ def test_table_1_largest_fragment_at_12000_particles(run, tmp_path):
     from pathlib import Path
     sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks" / "gypsum"))
     from analyse import analyse
-    scene = load_scene(f"gypsum_impact_run{run}", [
-        "initial_conditions.parameters.n_target=12000", "output.snapshots=false"])
+    # the scenes' defaults: 12000 target particles (a user's `sph run gypsum_impact_runN`)
+    scene = load_scene(f"gypsum_impact_run{run}", ["output.snapshots=false"])
     summary = run_scene(scene, str(tmp_path))
     assert summary["termination"] == "t_end"
     result = analyse(str(tmp_path))

@@ -141,13 +141,14 @@ def test_cliff_collapse_runout_approaches_lajeunesse_law(run_scene_cached):
     against Lajeunesse et al. (2005), 1.8 a, at resolutions lowered for speed (the scene's
     default, 40 particles across H_0, is the slow test below).
 
-    Per resolution the tolerance is the measured resolution error plus one front step plus
-    the scatter (`cliff_tolerance`): a = 0.5 at 10 particles across H_0 within 33.5 % (measured
-    -26.4 %), at 20 within 21 % (-16.7 %); a = 2 at 20 within 35 % (-30.6 %). At these
+    Per resolution the tolerance is the benchmark's resolution error plus one front step plus
+    the scatter (`cliff_tolerance`): a = 0.5 at 10 particles across H_0 within 33.5 % (benchmark
+    -26.4 %; these runs, without snapshots, 2026-12-17: -27.1 %), at 20 within 21 % (-16.7 %;
+    -16.9 %); a = 2 at 20 within 35 % (-30.6 %; -32.0 %). At these
     resolutions the run-out is short of the law (what holds it back -- the layer one particle
     thick that the no-slip floor stops, and the artificial viscosity ~ alpha c h in the shear
     flow -- shrinks with dx), and it must move towards the law when the resolution doubles
-    (a = 0.5: 0.663 -> 0.750). Each run must end because the flow came to rest (kinetic
+    (a = 0.5: 0.656 -> 0.748). Each run must end because the flow came to rest (kinetic
     energy below 1e-4 of its maximum), not at the time limit."""
     runouts = {}
     for (a, n), overrides in (((0.5, 10), CLIFF_FAST), ((2.0, 20), CLIFF_FAST_A2),
@@ -168,7 +169,7 @@ def test_cliff_collapse_mu_of_I_close_to_constant_friction(run_scene_cached):
     rho_s = 2500 kg/m^3, the material defaults; median I of the flowing particles
     0.014-0.058) mu(I) - mu_s is 0.01-0.045 (median) and the run-out is 4-15 % shorter at
     every resolution measured (benchmarks/cliff/); here (a = 0.5, 10 particles across H_0,
-    lowered from the scene's 40 for speed) 0.596 against 0.663, ratio 0.90. With d = the SPH
+    lowered from the scene's 40 for speed) 0.596 against 0.656, ratio 0.91. With d = the SPH
     smoothing length (the former default) I was ~10 times larger and the ratio 0.81.
     Test: mu(I) runs out no farther than constant friction and by at most 15 % less (the
     measured 10 % plus a margin: the front moves in steps of one particle spacing, 8 % of
@@ -198,8 +199,8 @@ def test_cliff_collapse_resolved_runout(run_scene_cached, overrides, aspect_rati
 
 
 # 3D channel (free-slip side walls 5 particles apart at 10 across H_0): measured run-out 0.51
-# against the law's 0.9 (-43 %), farther short than the 2D column at the same resolution
-# (-26 %); no convergence series in 3D (benchmarks/cliff/README.md)
+# against the law's 0.9 (-43 %; 0.508 on 2026-12-17), farther short than the 2D column at the
+# same resolution (-27 %); no convergence series in 3D (benchmarks/cliff/README.md)
 CLIFF_3D_ERROR_10 = -0.43
 
 

@@ -1,5 +1,5 @@
 name: cliff_collapse
-description: Granular column collapse (Lajeunesse et al. 2005), fully damaged glass beads with constant friction mu_d = tan(20.9 deg), 2D plane strain; run-out against 1.8 a within 5 % at these defaults (a = 0.5, 40 particles across H_0, 3200 particles, measured -1.2 %), ~3-5 min on one core; for a = 2 set n_height=60 (-0.7 %).
+description: Granular column collapse (Lajeunesse et al. 2005), fully damaged glass beads with constant friction mu_d = tan(20.9 deg), 2D plane strain; run-out against 1.8 a within 5 % at these defaults (a = 0.5, 40 particles across H_0, 3200 particles; measured +1.1 %, -1.2 % in benchmarks/cliff), ~5 min on one core; for a = 2 set n_height=60 (-0.7 %).
 dim: 2
 kernel: cubic_spline
 density: continuity

@@ -1,5 +1,5 @@
 name: cliff_collapse_3d
-description: Granular column collapse in 3D (Lajeunesse et al. 2005 channel), fully damaged glass beads between free-slip side walls; run-out against 1.8 a NOT validated (-43 % at 10 particles across H_0, short like the coarse 2D runs; the 2D scene is the validated one), ~1-2 min on one core.
+description: "Granular column collapse in 3D (Lajeunesse et al. 2005 channel), fully damaged glass beads between free-slip side walls; run-out against 1.8 a NOT validated (at these defaults, 12 particles across H_0 and 6 across the width, 1728 particles: -37 %; -43 % at 10; short like the coarse 2D runs; the 2D scene is the validated one), ~3 min on one core."
 dim: 3
 kernel: cubic_spline
 density: continuity

@@ -1,5 +1,5 @@
 name: compaction
-description: Planar compaction wave in porous gypsum (1D symmetric collision at +-v_p = piston problem); plateau and front speed against the Rankine-Hugoniot solution on the crush curve.
+description: "Planar compaction wave in porous gypsum (1D symmetric collision at +-v_p = piston problem); plateau and front speed against the Rankine-Hugoniot solution on the crush curve: at these defaults (750 particles, t = 30 us) plateau density, distention and pressure within 0.25 % (tested 0.5 %), front speed +1.4 % (tested 3 %), ~10 s."
 dim: 1
 kernel: cubic_spline
 density: continuity

@@ -1,5 +1,5 @@
 name: gypsum_impact_run1
-description: Okamoto & Arakawa (2009) run 1 (Jutzi 2015 Table 1) - nylon projectile on a porous gypsum sphere, M_t = 12.1 g, D = 28.8 mm, V_i = 3330.0 m/s; published m_l/M_t = 0.377, V_a = 5.08 m/s; measured at these defaults (12000 target particles, the calibration point of the library Weibull k) 0.372, ~1-3 min on one core.
+description: Okamoto & Arakawa (2009) run 1 (Jutzi 2015 Table 1) - nylon projectile on a porous gypsum sphere, M_t = 12.1 g, D = 28.8 mm, V_i = 3330.0 m/s; published m_l/M_t = 0.377, V_a = 5.08 m/s; measured at these defaults (12000 target particles, the calibration point of the library Weibull k) 0.372, ~1 min on two idle cores (benchmarks/gypsum), 13 min on one core under load.
 dim: 3
 seed: 1
 kernel: cubic_spline

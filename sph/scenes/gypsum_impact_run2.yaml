@@ -1,5 +1,5 @@
 name: gypsum_impact_run2
-description: Okamoto & Arakawa (2009) run 2 (Jutzi 2015 Table 1) - nylon projectile on a porous gypsum sphere, M_t = 8.44 g, D = 25.5 mm, V_i = 3300.0 m/s; published m_l/M_t = 0.281, V_a = 5.00 m/s; measured at these defaults (12000 target particles, k fitted on run 1) 0.288, within the 0.05 goal, ~1-3 min on one core.
+description: Okamoto & Arakawa (2009) run 2 (Jutzi 2015 Table 1) - nylon projectile on a porous gypsum sphere, M_t = 8.44 g, D = 25.5 mm, V_i = 3300.0 m/s; published m_l/M_t = 0.281, V_a = 5.00 m/s; measured at these defaults (12000 target particles, k fitted on run 1) 0.288, within the 0.05 goal, ~1 min on two idle cores (benchmarks/gypsum), 13 min on one core under load.
 dim: 3
 seed: 2
 kernel: cubic_spline

@@ -1,5 +1,5 @@
 name: hydrostatic_body
-description: A self-gravitating soft elastic ball (R = 100 km) in lithostatic equilibrium, left alone; it must stay put.
+description: "A self-gravitating soft elastic ball (R = 100 km) in lithostatic equilibrium, left alone; it must stay put: at these defaults (2000 particles, 4.2 dynamical times) rms radius and central pressure change by 0.05 % and 1.1 % (tested 2 %), ~1 min on one core."
 # The material is soft on purpose: its sound-crossing time R/c (~630 s) is comparable to the
 # dynamical time sqrt(R^3/GM) (~1300 s), so gravity, not stiffness, holds the profile
 # (central compression ~ 10 %) and a few dynamical times take a few hundred steps. A rock

@@ -1,5 +1,5 @@
 name: sod
-description: 1D Sod (1978) shock tube, ideal gas gamma = 1.4, against the exact Riemann solution at t = 0.2 s; these defaults (400 particles left of the interface) give an L1 density error of 0.0059 in |x| < 0.5 (tested below 0.0077), under a second.
+description: 1D Sod (1978) shock tube, ideal gas gamma = 1.4, against the exact Riemann solution at t = 0.2 s; these defaults (400 particles left of the interface) give an L1 density error of 0.0059 in |x| < 0.5 (tested below 0.0077) and a velocity total variation 3.6 % above the exact one (post-shock oscillations; tested below 5 %), under a second.
 dim: 1
 kernel: cubic_spline
 density: summation
