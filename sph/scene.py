@@ -40,7 +40,15 @@ DEFAULTS = {
     "porosity": {"enabled": False, "distention_factor": 0.01},
     "gravity": {"self_gravity": False, "G": GRAVITATIONAL_CONSTANT, "theta": 0.5},
     "walls": [],
-    "time": {"courant": 0.3, "acceleration_factor": 0.25, "energy_factor": 0.3,
+    # courant 0.6 (was 0.3): with the signal speed c_i + c_j - 3 w_ij (two sound speeds at
+    # rest, the longitudinal one for solids) this is dt = 0.3 h / c_l at rest. The linearised
+    # KDK limit for cubic-spline SPH at eta = 1.2 is 1.8 h / c (Courant 3.6 here); on an
+    # intact-basalt impact (benchmarks/timestep/README.md: 4 flaw seeds, n_target 4000 and
+    # 8000) 0.6 against 0.3 moves M_lr/M_tot by +0.02 (flaw scatter 0.03-0.04, resolution
+    # 4000 -> 8000 0.03-0.07) and the damage field by < 0.005 (scatter 0.01), with energy
+    # errors 2-4e-4; 0.9 passes 1e-3 and saves only 1.3x more steps (the damage limiter
+    # binds). 1.8x fewer steps than 0.3.
+    "time": {"courant": 0.6, "acceleration_factor": 0.25, "energy_factor": 0.3,
              "dt_min": 0.0},
     "stop": {"max_steps": 10_000_000},
     "output": {"snapshots": True, "diagnostics_interval_steps": 10, "xdmf": True,
