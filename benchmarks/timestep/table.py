@@ -36,7 +36,8 @@ def rows(runs: list[dict]) -> list[str]:
             continue
         groups[(r["projectile_radius"], r["n_target"], r["courant"],
                 r.get("damage_factor", 0.15))].append(r)
-    head = ("| R_p (m) | n_target | Courant | damage_factor | seeds | steps | wall (s) | dt median / min (s) | "
+    head = ("| R_p (m) | n_target | Courant | damage_factor | seeds | steps | wall (s) | "
+            "dt median / min (s) | "
             "limiters (courant/damage) | energy error | M_lr/M_tot | "
             + " | ".join(f"mean D, f(D>0.5) at {t:g} s" for t in DAMAGE_TIMES) + " |")
     out = [head, "|" + "---|" * (11 + len(DAMAGE_TIMES))]
@@ -51,7 +52,8 @@ def rows(runs: list[dict]) -> list[str]:
             damage.append(_mean_spread([x["target_mean_damage"] for x in d]) + ", "
                           + _mean_spread([x["target_mass_fraction_D_gt_0.5"] for x in d]))
         out.append(
-            f"| {rp:g} | {n} | {c:g} | {df:g} | {len(g)} | {np.mean([r['steps'] for r in g]):.0f} | "
+            f"| {rp:g} | {n} | {c:g} | {df:g} | {len(g)} | "
+            f"{np.mean([r['steps'] for r in g]):.0f} | "
             f"{np.mean([r['wall_time_s'] for r in g]):.1f} | "
             f"{np.median([r['dt_median'] for r in g]):.4f} / "
             f"{min(r['dt_min_after_contact'] for r in g):.4f} | "
