@@ -29,7 +29,7 @@ def save_checkpoint(sim, path: str, extra: dict) -> None:
     data["neighbour_order"] = sim.neighbours.order
     for k, v in sim.neighbours.checkpoint_state().items():
         data[f"neighbours/{k}"] = v
-    for proc in sim.processes:
+    for proc in _stateful(sim):
         if hasattr(proc, "checkpoint_state"):
             for k, v in proc.checkpoint_state(sim).items():
                 data[f"process/{type(proc).__name__}/{k}"] = v
@@ -41,6 +41,13 @@ def save_checkpoint(sim, path: str, extra: dict) -> None:
     tmp = path + ".tmp.npz"
     np.savez(tmp, **data)
     os.replace(tmp, path)
+
+
+def _stateful(sim) -> list:
+    """The processes, and the individual-time-step integrator if on, whose own state
+    (counters) a checkpoint keeps."""
+    stepper = getattr(sim, "stepper", None)
+    return list(sim.processes) + ([stepper] if stepper is not None else [])
 
 
 def read_checkpoint_meta(path: str) -> dict:
@@ -100,7 +107,7 @@ def _restore(sim, f):
     sim.neighbours.restore_state({k[11:]: f[k].copy() for k in f.files
                                   if k.startswith("neighbours/")}, sim.dim)
     sim.neighbours.order = f["neighbour_order"].copy()
-    for proc in sim.processes:
+    for proc in _stateful(sim):
         prefix = f"process/{type(proc).__name__}/"
         state = {k[len(prefix):]: f[k].copy() for k in f.files if k.startswith(prefix)}
         if state and hasattr(proc, "restore_state"):

@@ -103,3 +103,21 @@ def hydro_time_step(smoothing_length, signal_speed, sound_speed, velocity, accel
 
 
 HYDRO_LIMITERS = ("courant", "acceleration", "energy", "displacement")
+
+
+@njit(cache=True)
+def particle_time_steps(active, smoothing_length, signal_speed, sound_speed, velocity,
+                        acceleration, energy, energy_rate, courant, accel_factor,
+                        energy_factor, dt_out, limiter_out):
+    """Each particle's own step: the limiters of :func:`hydro_time_step` evaluated per
+    particle, for the particles ``active`` only (individual time steps,
+    :mod:`sph.individual_steps`). Writes ``dt_out[i]`` and ``limiter_out[i]`` (the index
+    into :data:`HYDRO_LIMITERS`; -1 where no limiter binds and dt is infinite)."""
+    for a in range(active.shape[0]):
+        i = active[a]
+        dt, which, _ = hydro_time_step(
+            smoothing_length[i:i + 1], signal_speed[i:i + 1], sound_speed[i:i + 1],
+            velocity[i:i + 1], acceleration[i:i + 1], energy[i:i + 1], energy_rate[i:i + 1],
+            courant, accel_factor, energy_factor)
+        dt_out[i] = dt
+        limiter_out[i] = which if dt < np.inf else -1

@@ -99,7 +99,8 @@ def build_simulation(scene: dict, particles=None) -> Simulation:
         dt_min=t["dt_min"], dt_max=t.get("dt_max", np.inf),
         max_neighbours=smoothing["max_neighbours"],
         neighbour_skin=smoothing["neighbour_skin"], scheme=scheme,
-        processes=processes)
+        processes=processes, individual_steps=t.get("individual_steps", False),
+        max_level=t.get("max_level"), max_level_difference=t.get("max_level_difference"))
     sim.scene = scene
     ic = scene["initial_conditions"]
     if isinstance(ic, dict):
@@ -446,7 +447,7 @@ def build_summary(scene: dict, sim, termination: str, final_row: dict | None,
         "units": "SI",
         "code_version": __version__,
     }
-    for proc in [sim.scheme] + sim.processes:
+    for proc in [sim.scheme] + sim.processes + ([sim.stepper] if sim.stepper else []):
         if hasattr(proc, "summary"):
             summary.update(proc.summary(sim))
     if hasattr(sim, "scene_summary"):

@@ -159,6 +159,11 @@ def validate_scene(scene: dict) -> None:
         raise SceneError(f"scene key {where}: value {e.instance!r} is invalid: {e.message}"
                          f" (expected {expected})")
     _check_finite(scene)
+    if scene.get("time", {}).get("individual_steps"):
+        from sph.individual_steps import refusal
+        reason = refusal(scene)
+        if reason:
+            raise SceneError(reason)
     smoothing = scene.get("smoothing", {})
     if "h_max" in smoothing and smoothing["h_max"] <= smoothing.get("h_min", 0.0):
         raise SceneError(f"scene key smoothing.h_max: value {smoothing['h_max']!r} must exceed "

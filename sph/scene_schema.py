@@ -115,6 +115,15 @@ SCENE_SCHEMA = {
                 "energy_factor": NON_NEGATIVE,
                 "dt_min": NON_NEGATIVE,
                 "dt_max": POSITIVE,
+                # individual (hierarchical, power-of-two) time steps, sph.individual_steps;
+                # default false: one global step
+                "individual_steps": {"type": "boolean"},
+                # a cycle is at most 2^max_level times the shortest step at its start
+                # (default 6); finer levels follow inside a cycle as needed
+                "max_level": {"type": "integer", "minimum": 0, "maximum": 39},
+                # Saitoh & Makino (2009): no neighbour's step above 2^this times a
+                # particle's own (default 2)
+                "max_level_difference": {"type": "integer", "minimum": 1, "maximum": 39},
             },
         },
         "stop": {

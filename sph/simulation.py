@@ -56,7 +56,7 @@ class FluidScheme:
         fluid.fluid_density_pass(sim.kernel, sim.dim, sim.density_mode, p.position, p.velocity,
                                  p.mass, p.smoothing_length, p.density, nb.neighbours,
                                  nb.neighbour_count, sim.density_rate, sim.divergence,
-                                 sim.curl, sim.pair_count)
+                                 sim.curl, sim.pair_count, sim.active)
 
     def force_pass(self, sim):
         p = sim.particles
@@ -66,7 +66,7 @@ class FluidScheme:
                                p.smoothing_length, p.density, p.pressure, p.sound_speed,
                                sim.divergence, sim.curl, nb.neighbours, nb.neighbour_count,
                                sim.av_alpha, sim.av_beta, sim.balsara, sim.acceleration,
-                               sim.energy_rate, sim.signal_speed)
+                               sim.energy_rate, sim.signal_speed, sim.active)
 
 
 class Simulation:
@@ -76,7 +76,8 @@ class Simulation:
                  courant: float = 0.3, accel_factor: float = 0.25, energy_factor: float = 0.3,
                  dt_min: float = 0.0, dt_max: float = np.inf, max_neighbours: int = DEFAULT_MAX_NEIGHBOURS,
                  neighbour_skin: float = DEFAULT_NEIGHBOUR_SKIN, resort_interval: int = 25, scheme=None,
-                 processes=()):
+                 processes=(), individual_steps: bool = False, max_level: int | None = None,
+                 max_level_difference: int | None = None):
         self.particles = particles
         self.materials = materials
         self.dim = int(dim)
@@ -116,6 +117,10 @@ class Simulation:
         # pairs inside the support, per particle (the lists may hold skin candidates too)
         self.pair_count = self.register("pair_count", np.zeros(n, dtype=np.int64))
         self._distention_dummy = np.ones(1)
+        # the particles whose rates the SPH passes compute: all of them, except in the
+        # sub-steps of individual time steps (sph.individual_steps)
+        self._all_particles = np.arange(n, dtype=np.int64)
+        self.active = self._all_particles
         self.neighbours = NeighbourList(n, capacity=64, max_neighbours=max_neighbours,
                                         skin=neighbour_skin)
         self.scheme.setup(self)
@@ -134,6 +139,14 @@ class Simulation:
                                          and np.any(floor > 0)) else None)
         self._half = {name: np.empty_like(self.state(name)) for name, _ in self._evolved}
         self._velocity_half = np.empty_like(particles.velocity)
+        self.stepper = None
+        if individual_steps:
+            from sph.individual_steps import (DEFAULT_MAX_LEVEL, DEFAULT_MAX_LEVEL_DIFFERENCE,
+                                              HierarchicalSteps)
+            self.stepper = HierarchicalSteps(
+                self, DEFAULT_MAX_LEVEL if max_level is None else max_level,
+                DEFAULT_MAX_LEVEL_DIFFERENCE if max_level_difference is None
+                else max_level_difference)
 
     # -- bookkeeping ------------------------------------------------------------------
     def register(self, name: str, array: np.ndarray) -> np.ndarray:
@@ -201,7 +214,8 @@ class Simulation:
         self.scheme.force_pass(self)
         t1 = _time.perf_counter()
         self.sph_seconds += t1 - t0
-        self.pair_interactions += int(self.pair_count.sum())
+        self.pair_interactions += int(self.pair_count.sum() if self.stepper is None
+                                      else self.pair_count[self.active].sum())
         for proc in self.processes:
             if hasattr(proc, "add_rates"):
                 s = _time.perf_counter()
@@ -217,6 +231,9 @@ class Simulation:
                 proc.constrain(self)
 
     def choose_time_step(self) -> None:
+        if self.stepper is not None:
+            self.stepper.choose_time_step()
+            return
         p = self.particles
         dt, which, particle = hydro_time_step(p.smoothing_length, self.signal_speed,
                                               p.sound_speed, p.velocity, self.acceleration,
@@ -264,6 +281,9 @@ class Simulation:
                                   f"'{self.limiter}' limiter")
         # a shorter step (to land on an output time) is fine; the check is on the chosen one
         dt = self.dt if dt is None else float(dt)
+        if self.stepper is not None:
+            self.stepper.step(dt)     # one cycle of individual steps
+            return
         half = 0.5 * dt
         p = self.particles
         kick(self._velocity_half, p.velocity, self.acceleration, half)

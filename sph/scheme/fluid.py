@@ -42,17 +42,19 @@ DENSITY_MODES = {"summation": DENSITY_SUMMATION, "continuity": DENSITY_CONTINUIT
 def _make_fluid_density_pass(kernel):
     def fluid_density_pass(dim, density_mode, position, velocity, mass, smoothing_length,
                            density, neighbours, neighbour_count,
-                           density_rate_out, divergence_out, curl_out, pair_count_out):
+                           density_rate_out, divergence_out, curl_out, pair_count_out, active):
         """Density (summation, written into ``density``) or its rate (continuity),
-        div v and |curl v|.
+        div v and |curl v|, of the particles ``active`` (all of them, ``arange(n)``, with
+        global steps; the active ones of a sub-step with individual steps,
+        :mod:`sph.individual_steps`). Only those rows are written.
 
         ``density`` is read (continuity) or overwritten (summation). The neighbour lists may
         hold candidates beyond the support (a list reused over several steps carries a
         skin); they are skipped here, and ``pair_count_out[i]`` counts the pairs inside it.
         """
-        n = position.shape[0]
         support2 = SUPPORT * SUPPORT
-        for i in prange(n):
+        for a in prange(active.shape[0]):
+            i = active[a]
             hi = smoothing_length[i]
             xi = position[i, 0]
             yi = position[i, 1]
@@ -112,8 +114,9 @@ def _make_fluid_force_pass(kernel):
     def fluid_force_pass(dim, position, velocity, mass, smoothing_length, density,
                          pressure, sound_speed, divergence, curl, neighbours, neighbour_count,
                          av_alpha, av_beta, use_balsara,
-                         acceleration_out, energy_rate_out, signal_speed_out):
-        """Acceleration, du/dt and the maximum pair signal speed of every particle."""
+                         acceleration_out, energy_rate_out, signal_speed_out, active):
+        """Acceleration, du/dt and the maximum pair signal speed of the particles
+        ``active`` (every particle with global steps); only those rows are written."""
         n = position.shape[0]
         support2 = SUPPORT * SUPPORT
         # per-particle factors the pair loop reads for every neighbour: computed once here
@@ -124,7 +127,8 @@ def _make_fluid_force_pass(kernel):
             if use_balsara:
                 balsara[i] = balsara_factor(divergence[i], curl[i], sound_speed[i],
                                             smoothing_length[i])
-        for i in prange(n):
+        for a in prange(active.shape[0]):
+            i = active[a]
             hi = smoothing_length[i]
             rho_i = density[i]
             p_over_rho2_i = p_over_rho2[i]

@@ -1,0 +1,213 @@
+"""Individual (hierarchical, power-of-two) time steps (sph.individual_steps).
+
+The same analytic checks and tolerances as the global step (tests/test_hydro_core.py), the
+scheme's own invariants (one level = the global step bit for bit; a woken particle makes an
+exact kick-drift-kick step of the shortened length; the Saitoh & Makino level contrast),
+conservation, and a bitwise resume.
+"""
+import os
+
+import h5py
+import numpy as np
+import pytest
+
+from sph.analysis.analytic import sedov_shock_radius, sod_l1_density_error
+from sph.errors import SceneError
+from sph.io.snapshot import read_snapshot
+from sph.scene import load_scene
+
+INDIVIDUAL = ["time.individual_steps=true"]
+SOD_QUIET = ["output.snapshots=false"]
+
+
+def _sim(scene_name, sets):
+    from sph.run import build_simulation
+    sim = build_simulation(load_scene(scene_name, sets))
+    sim.initialise()
+    return sim
+
+
+def test_one_level_is_the_global_step_bit_for_bit():
+    """max_level = 0 puts every particle on level 0 (the Sod tube needs no finer one here):
+    the cycle is then the global kick-drift-kick step, and the arithmetic is the same."""
+    sets = SOD_QUIET + ["initial_conditions.parameters.n_left=100"]
+    a = _sim("sod", sets)
+    b = _sim("sod", sets + INDIVIDUAL + ["time.max_level=0"])
+    for _ in range(15):
+        a.step()
+        b.step()
+    assert int(b.stepper.level_updates[1:].sum()) == 0
+    assert a.time == b.time
+    for name, value in a.particles.fields.items():
+        assert np.array_equal(value, b.particles.fields[name]), name
+
+
+def test_sod_with_individual_steps(run_scene_cached):
+    """The Sod tolerances of test_hydro_core (30 % above the global step's measured L1
+    errors 0.0100 / 0.0059); measured with individual steps: 0.0102 (200) and 0.0060 (400).
+    """
+    errors = {}
+    for n in (200, 400):
+        summary, out = run_scene_cached(
+            "sod", SOD_QUIET + INDIVIDUAL + [f"initial_conditions.parameters.n_left={n}"])
+        assert summary["termination"] == "t_end"
+        errors[n] = sod_l1_density_error(str(out / "final.h5"))
+        steps = summary["individual_steps"]
+        # several levels in use, and fewer particle updates than sub-steps x N
+        assert len(steps["particle_updates_per_level"]) >= 3
+        assert steps["active_fraction"] < 0.9
+        # measured -1.2e-5 (200) and 5e-8 (400): the global step's bound 1e-4
+        assert abs(summary["energy_error"]) < 1e-4
+        # a pair's impulses act over the two particles' own steps, so momentum is conserved
+        # to the time-integration error, not to round-off: measured 3.1e-4 (200) and
+        # 1.8e-4 (400) of sum m|v|, first order in the step; bound 1e-3
+        assert summary["momentum_error"] < 1e-3
+        assert summary["mass_error"] == 0.0
+    assert errors[200] < 0.013
+    assert errors[400] < 0.0077
+    assert errors[400] < 0.75 * errors[200]
+
+
+def _sedov(run_scene_cached, n, sets):
+    from test_hydro_core import sedov_peak_radius
+    summary, out = run_scene_cached("sedov", ["output.snapshots=false",
+                                              f"initial_conditions.parameters.n_per_side={n}"]
+                                    + sets)
+    particles, attrs = read_snapshot(str(out / "final.h5"))
+    r_peak, _ = sedov_peak_radius(particles)
+    return summary, r_peak / sedov_shock_radius(1.0, 1.0, float(attrs["time"]), 5.0 / 3.0)
+
+
+def test_sedov_individual_steps_agree_with_global(run_scene_cached):
+    """16^3 lattice: the shock radius with individual steps against the global step's.
+
+    Measured r_peak / R = 0.9034 (global) and 0.9005 (individual): within 1 %. The cold
+    ambient gas takes far longer steps than the hot centre, so most particles are inactive
+    in most sub-steps (measured active fraction 0.22; bound 0.5).
+    """
+    glob, r_global = _sedov(run_scene_cached, 16, [])
+    ind, r_individual = _sedov(run_scene_cached, 16, INDIVIDUAL)
+    assert abs(r_individual - r_global) < 0.01 * r_global
+    assert ind["individual_steps"]["active_fraction"] < 0.5
+    # spherical symmetry: momentum stays at round-off of the (growing) scale
+    assert ind["momentum_error"] < 1e-9
+    # measured -1.1e-3 (global: -6e-4); the global test's bound 3e-3
+    assert abs(ind["energy_error"]) < 3e-3
+
+
+@pytest.mark.slow
+def test_sedov_shock_radius_individual_steps(run_scene_cached):
+    """The 32^3 check of test_hydro_core.test_sedov_shock_radius (within 5 %)."""
+    summary, ratio = _sedov(run_scene_cached, 32, INDIVIDUAL)
+    assert abs(ratio - 1.0) < 0.05
+    assert abs(summary["energy_error"]) < 3e-3
+
+
+def test_woken_particle_makes_an_exact_shortened_step():
+    """Constant acceleration: kick-drift-kick is exact, x = x0 + v0 t + a t^2 / 2. A particle
+    opened on a step of 16 ticks and woken at tick 4 to end at tick 8 (corrected opening
+    kick and drift) must land on the parabola at tick 8, to round-off."""
+    from sph.individual_steps import half_kick, shorten_drift, shorten_steps
+    from sph.integrator import drift
+    dt_tick = 0.25
+    x = np.zeros((1, 3))
+    v = np.array([[1.0, -2.0, 0.5]])
+    a = np.array([[3.0, 1.0, -4.0]])
+    x0, v0 = x.copy(), v.copy()
+    one = np.array([0])
+    begin = np.array([0])
+    length = np.array([16])
+    v_half = np.empty_like(v)
+    half_kick(v_half, v, a, one, length, dt_tick)
+    drift(x, v_half, 4 * dt_tick)
+    new_length = np.array([8])
+    shorten_steps(one, length, new_length, begin, 4, dt_tick, v_half, a)
+    shorten_drift(one, length, new_length, begin, 4, dt_tick, x, a)
+    drift(x, v_half, 4 * dt_tick)
+    half_kick(v, v_half, a, one, new_length, dt_tick)
+    t = 8 * dt_tick
+    assert np.allclose(x, x0 + v0 * t + 0.5 * a * t * t, rtol=0, atol=1e-14)
+    assert np.allclose(v, v0 + a * t, rtol=0, atol=1e-14)
+
+
+def test_level_contrast_is_limited():
+    """A chain of particles, one of which gets a step 2^6 times shorter than the rest: after
+    the Saitoh & Makino limiter no neighbour pair differs by more than max_level_difference
+    levels, and a woken particle's step ends at the next tick of its new level."""
+    from sph.individual_steps import CYCLE_TICKS, limit_level_contrast
+    from sph.kernels import SUPPORT
+    n = 20
+    position = np.zeros((n, 3))
+    position[:, 0] = np.arange(n, dtype=float)
+    h = np.full(n, 0.6)          # support 2h = 1.2: nearest neighbours only
+    neighbours = np.zeros((n, 3), dtype=np.int32)
+    count = np.zeros(n, dtype=np.int64)
+    for i in range(n):
+        for j in (i - 1, i + 1):
+            if 0 <= j < n:
+                neighbours[i, count[i]] = j
+                count[i] += 1
+    level = np.full(n, 2, dtype=np.int64)
+    level[10] = 8
+    tick = 3 * (CYCLE_TICKS >> 8)          # particle 10 starts a new step here
+    begin = np.zeros(n, dtype=np.int64)
+    begin[10] = tick
+    length = CYCLE_TICKS >> level
+    new_length = length.copy()
+    starts_now = np.zeros(n, dtype=np.bool_)
+    starts_now[10] = True
+    limit_level_contrast(np.array([10]), starts_now, tick, 2, level, begin, new_length,
+                         position, h, neighbours, count, SUPPORT)
+    assert np.all(np.abs(np.diff(level)) <= 2)
+    assert level[9] == 6 and level[8] == 4 and level[7] == 2
+    step6 = CYCLE_TICKS >> 6
+    assert new_length[9] == (tick // step6 + 1) * step6      # the next tick of level 6
+    assert new_length[7] == length[7]                         # not woken
+
+
+def test_individual_steps_refuse_strength():
+    with pytest.raises(SceneError, match="individual_steps"):
+        load_scene("impact", ["impact.target_type=friction", "impact.n_target=300"]
+                   + INDIVIDUAL)
+
+
+def _fields(path):
+    with h5py.File(path, "r") as f:
+        out = {name: d[()] for name, d in f["particles"].items()}
+        out["time"] = f.attrs["time"]
+    return out
+
+
+def test_resume_is_bitwise_with_individual_steps(tmp_path):
+    """A hydro impact with self-gravity (continuity density, the fluid scheme) on
+    individual steps, killed after a checkpoint and resumed: the end state is the same bit
+    for bit (checkpoints fall between cycles, where every particle is synchronised; the
+    levels and particle steps are registered arrays)."""
+    from sph.cli import main
+    from sph.run import run_scene
+    from sph.scene import scene_to_yaml
+    sets = ["impact.target_type=hydro", "impact.n_target=300",
+            "impact.projectile_radius=3000", "impact.angle_deg=30",
+            "output.checkpoint_interval_steps=5", "output.diagnostics_interval_steps=5",
+            "stop.settle.window=0.5", "stop.settle.t_min=0.5",
+            "stop.settle.velocity_tolerance=1e-12"] + INDIVIDUAL
+
+    def run(out, steps):
+        scene = load_scene("impact", sets + [f"stop.max_steps={steps}"])
+        os.makedirs(out, exist_ok=True)
+        with open(os.path.join(out, "scene.yaml"), "w") as f:
+            f.write(scene_to_yaml(scene))
+        return run_scene(scene, out)
+
+    full, killed = str(tmp_path / "full"), str(tmp_path / "killed")
+    a = run(full, 24)
+    b = run(killed, 17)
+    assert b["steps"] == 17
+    assert a["individual_steps"]["sub_steps"] > a["steps"]
+    os.remove(os.path.join(killed, "final.h5"))
+    assert main(["run", "--resume", killed, "--set", "stop.max_steps=24"]) == 0
+    fa = _fields(os.path.join(full, "final.h5"))
+    fb = _fields(os.path.join(killed, "final.h5"))
+    assert set(fa) == set(fb)
+    for name in fa:
+        assert np.array_equal(fa[name], fb[name]), name
