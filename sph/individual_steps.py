@@ -6,9 +6,10 @@ With individual steps each particle takes its own step, a power-of-two fraction 
 SWIFT sec. 5):
 
 * A cycle of length ``Delta`` starts and ends with every particle synchronised. Its length
-  is the longest particle step at its start, at most ``2^max_level`` times the shortest
-  (scene key ``time.max_level``), at most ``time.dt_max``, and clipped by the run loop to
-  land on the output times. Time inside a cycle is an integer *tick* count, ``2^40`` ticks
+  is ``2^k`` times the shortest particle step at its start (so that the most constrained
+  particles take exactly their own step), with ``2^k`` at most the ratio of the longest to
+  the shortest step and ``k <= max_level`` (scene key ``time.max_level``, default 6), at
+  most ``time.dt_max``, and clipped by the run loop to land on the output times. Time inside a cycle is an integer *tick* count, ``2^40`` ticks
   per cycle, so that sums of steps are exact.
 * Particle i sits on level ``L_i``: its step is ``Delta / 2^L_i``, the longest such step not
   above its own limiters (:func:`sph.integrator.particle_time_steps`: Courant,
@@ -314,7 +315,16 @@ class HierarchicalSteps:
         self._particle_steps(sim._all_particles)
         finest = int(np.argmin(self.particle_dt))
         shortest = float(self.particle_dt[finest])
-        cycle = min(float(np.max(self.particle_dt)), shortest * 2.0 ** self.max_level)
+        longest = float(np.max(self.particle_dt))
+        # the cycle is 2^k times the shortest step, so that the most constrained particles
+        # (which set the cost) take their own step, not up to half of it
+        k = 0
+        while k < self.max_level and shortest * 2.0 ** (k + 1) <= longest:
+            k += 1
+        cycle = shortest * 2.0 ** k
+        while cycle > sim.dt_max and k > 0:
+            cycle *= 0.5
+            k -= 1
         sim.limiter = self._limiter_name(finest)
         sim.dt = float(cycle)
         sim.limiter_particle = finest
