@@ -56,7 +56,9 @@ def check(case: str, out: str) -> dict:
         return {"shock_radius_over_analytic":
                 r_peak / sedov_shock_radius(1.0, 1.0, float(attrs["time"]), 5.0 / 3.0)}
     handoff_dir = os.path.join(out, "handoff")
-    subprocess.run(["handoff", final, "-o", handoff_dir, "-q"], check=True)
+    handoff = os.path.join(os.path.dirname(sys.executable), "handoff")
+    subprocess.run([handoff if os.path.exists(handoff) else "handoff", final, "-o",
+                    handoff_dir, "-q"], check=True)
     with open(os.path.join(handoff_dir, "handoff.json")) as f:
         result = json.load(f)
     return {"M_lr_over_M_tot": result["energy_balance"]["M_lr_over_M_tot"]}
@@ -89,9 +91,14 @@ def main() -> None:
     ap.add_argument("--cases", default="sod,sedov,impact")
     ap.add_argument("--sedov-n", type=int, default=16)
     ap.add_argument("--impact-n", type=int, default=3000)
+    ap.add_argument("--impact-radius", type=float, default=100000.0,
+                    help="target radius, m (default 100 km: Jutzi 2015 Fig. 4 geometry)")
+    ap.add_argument("--workdir", default=None, help="keep the runs here (default: a "
+                    "temporary folder, removed at the end)")
     args = ap.parse_args()
     extra = {"sod": [], "sedov": [f"initial_conditions.parameters.n_per_side={args.sedov_n}"],
-             "impact": [f"impact.n_target={args.impact_n}"]}
+             "impact": [f"impact.n_target={args.impact_n}",
+                        f"impact.target_radius={args.impact_radius}"]}
     results = {"machine": {"cpu": cpu_model(), "cores": os.cpu_count(),
                            "numba_threads": os.environ.get("NUMBA_NUM_THREADS"),
                            "note": "shared with other jobs while measured (loaded)"},
@@ -100,10 +107,12 @@ def main() -> None:
     if os.path.exists(path):
         with open(path) as f:
             results["cases"] = json.load(f).get("cases", {})
-    with tempfile.TemporaryDirectory() as root:
+    with tempfile.TemporaryDirectory() as scratch:
+        root = args.workdir or scratch
         for case in args.cases.split(","):
             key = f"{case}_{args.sedov_n}" if case == "sedov" else (
-                f"{case}_{args.impact_n}" if case == "impact" else case)
+                f"{case}_{args.impact_n}_R{args.impact_radius / 1000:g}km" if case == "impact"
+                else case)
             rows = {}
             for individual in (False, True):
                 rows["individual" if individual else "global"] = run_one(
