@@ -216,7 +216,7 @@ def half_kick(target, source, rate, active, tick_length, dt_tick):
 
 
 @njit(cache=True)
-def shorten_steps(woken, old_length, new_length, tick_begin, tick, dt_tick, opening, rate):
+def shorten_steps(woken, old_length, new_length, dt_tick, opening, rate):
     """A woken particle's opening half kick becomes that of its shortened step."""
     n = opening.shape[0]
     o = opening.reshape(n, -1)
@@ -459,8 +459,7 @@ class HierarchicalSteps:
         if woken.size:
             self.wake_ups += woken.size
             for state, opening, rate in self._fields():
-                shorten_steps(woken, tick_length, new_length, tick_begin, tick, dt_tick,
-                              opening, rate)
+                shorten_steps(woken, tick_length, new_length, dt_tick, opening, rate)
             shorten_drift(woken, tick_length, new_length, tick_begin, tick, dt_tick,
                           p.position, sim.acceleration)
             tick_length[woken] = new_length[woken]

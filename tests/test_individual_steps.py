@@ -121,7 +121,7 @@ def test_woken_particle_makes_an_exact_shortened_step():
     half_kick(v_half, v, a, one, length, dt_tick)
     drift(x, v_half, 4 * dt_tick)
     new_length = np.array([8])
-    shorten_steps(one, length, new_length, begin, 4, dt_tick, v_half, a)
+    shorten_steps(one, length, new_length, dt_tick, v_half, a)
     shorten_drift(one, length, new_length, begin, 4, dt_tick, x, a)
     drift(x, v_half, 4 * dt_tick)
     half_kick(v, v_half, a, one, new_length, dt_tick)
