@@ -21,6 +21,7 @@ from sph.yaml_loader import load_yaml
 
 from sph.constants import GRAVITATIONAL_CONSTANT
 from sph.errors import SceneError
+from sph.gravity.tree import DEFAULT_REBUILD_DISPLACEMENT, DEFAULT_REBUILD_INTERVAL
 from sph.neighbours import DEFAULT_MAX_NEIGHBOURS, DEFAULT_NEIGHBOUR_SKIN
 from sph.materials import MODEL_TABLES, PARAMETER_NAMES, MaterialTable
 from sph.scene_schema import SCENE_SCHEMA
@@ -38,7 +39,9 @@ DEFAULTS = {
     "strength": {"enabled": False, "corrected_gradients": False},
     "damage": {"enabled": False, "damage_factor": 0.15},
     "porosity": {"enabled": False, "distention_factor": 0.01},
-    "gravity": {"self_gravity": False, "G": GRAVITATIONAL_CONSTANT, "theta": 0.5},
+    "gravity": {"self_gravity": False, "G": GRAVITATIONAL_CONSTANT, "theta": 0.5,
+                "rebuild_displacement": DEFAULT_REBUILD_DISPLACEMENT,
+                "rebuild_interval": DEFAULT_REBUILD_INTERVAL},
     "walls": [],
     "time": {"courant": 0.3, "acceleration_factor": 0.25, "energy_factor": 0.3,
              "dt_min": 0.0},

@@ -75,6 +75,8 @@ SCENE_SCHEMA = {
                 "self_gravity": {"type": "boolean"},
                 "G": POSITIVE,
                 "theta": POSITIVE,
+                "rebuild_displacement": NON_NEGATIVE,
+                "rebuild_interval": {"type": "integer", "minimum": 0},
                 "external": VECTOR,
             },
         },

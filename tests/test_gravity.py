@@ -246,3 +246,116 @@ def test_input_validation():
     with pytest.raises(ValueError, match="acceleration_out"):
         gravity.direct_gravity(np.zeros((4, 3)), np.ones(4), np.ones(4), G,
                                np.empty((4, 3), dtype=np.float32), pot)
+
+
+# --- active particles, tree reuse, threads ----------------------------------------------
+
+def _relative_force_error(acc, acc_ref):
+    return np.linalg.norm(acc - acc_ref, axis=1) / np.linalg.norm(acc_ref, axis=1)
+
+
+def test_targets_are_bitwise_the_full_evaluation(sphere):
+    """Only the target rows are written, and they equal the full evaluation's bit for bit
+    (the group's acceptance decisions do not depend on which members are active)."""
+    position, mass, h = sphere["position"], sphere["mass"], sphere["h"]
+    n = position.shape[0]
+    targets = np.random.default_rng(5).choice(n, 613, replace=False)
+    acc, pot = np.full((n, 3), np.nan), np.full(n, np.nan)
+    gravity.compute_gravity(position, mass, h, G, gravity.DEFAULT_THETA, acc, pot,
+                            targets=targets)
+    assert np.array_equal(acc[targets], sphere["tree_acc"][targets])
+    assert np.array_equal(pot[targets], sphere["tree_pot"][targets])
+    untouched = np.ones(n, dtype=bool)
+    untouched[targets] = False
+    assert np.all(np.isnan(pot[untouched])) and np.all(np.isnan(acc[untouched]))
+    # the same through a solver on a reused (refitted) topology
+    solver = gravity.GravitySolver(G, gravity.DEFAULT_THETA)
+    moved = position + 1e-3 * sphere["h"].max() * np.sin(np.arange(3 * n)).reshape(n, 3)
+    solver(position, mass, h)
+    full_acc, full_pot = (a.copy() for a in solver(moved, mass, h))
+    part_acc, part_pot = (a.copy() for a in solver(moved, mass, h, targets=targets))
+    assert solver.builds == 1
+    assert np.array_equal(part_acc[targets], full_acc[targets])
+    assert np.array_equal(part_pot[targets], full_pot[targets])
+    with pytest.raises(ValueError, match="targets"):
+        gravity.compute_gravity(position, mass, h, G, 0.5, acc, pot, targets=[n])
+
+
+def test_reused_tree_keeps_the_force_error_bounded(sphere):
+    """Particles moved by 0.5 spacing in random directions after the build: the refitted
+    tree (current centres, quadrupoles, b_max) keeps median < 1e-3 and 99 % < 5e-3 against
+    the direct sum at the new positions, the bounds of the fresh tree above (measured:
+    median 4.8e-4, 99 % 3.1e-3 at 0.22 leaf cells, against 5.8e-4 / 3.0e-3 for a tree
+    built at the new positions; the refitted b_max keep the criterion's meaning, only the
+    cost grows)."""
+    position, mass, h = sphere["position"], sphere["mass"], sphere["h"]
+    n = position.shape[0]
+    rng = np.random.default_rng(9)
+    step = rng.normal(size=(n, 3))
+    step *= 0.5 * particle_spacing(RADIUS, N_SPHERE) / np.linalg.norm(step, axis=1)[:, None]
+    moved = position + step
+    solver = gravity.GravitySolver(G, gravity.DEFAULT_THETA, rebuild_displacement=np.inf)
+    solver(position, mass, h)
+    acc, _ = solver(moved, mass, h)
+    assert solver.builds == 1 and solver.last_displacement > 0.1
+    acc_ref, pot_ref = np.empty((n, 3)), np.empty(n)
+    gravity.direct_gravity(moved, mass, h, G, acc_ref, pot_ref)
+    error = _relative_force_error(acc, acc_ref)
+    assert np.median(error) < 1e-3
+    assert np.percentile(error, 99) < 5e-3
+
+
+def test_rebuild_rule_and_bitwise_state_permute():
+    """Rebuild when the displacement passes the fraction of the leaf cell or after
+    rebuild_interval evaluations; a permuted or restored solver gives the same forces bit
+    for bit (what a checkpoint and the spatial re-sort of a run need)."""
+    rng = np.random.default_rng(2)
+    n = 2000
+    position = rng.random((n, 3)) * RADIUS
+    mass = np.full(n, 1.0e12)
+    h = np.full(n, 0.03 * RADIUS)
+    solver = gravity.GravitySolver(G, 0.5, rebuild_displacement=0.25)
+    solver(position, mass, h)
+    cell = solver.topology.leaf_cell_side.min()
+    solver(position + 0.1 * cell, mass, h)              # |dx| = 0.17 cell: reuse
+    assert solver.builds == 1 and 0.1 < solver.last_displacement < 0.25
+    state = {k: v.copy() for k, v in solver.state().items()}
+    moved = position + 0.2 * cell                       # 0.35 cell: rebuild
+    reference = solver(moved, mass, h)[0].copy()
+    assert solver.builds == 2 and solver.evaluations_since_build == 1
+    restored = gravity.GravitySolver(G, 0.5, rebuild_displacement=0.25)
+    restored.restore(state)
+    assert np.array_equal(restored(moved, mass, h)[0], reference)
+    assert restored.builds == 2
+    # reuse, then permute the particles: the topology follows them
+    again = solver(moved + 0.01 * cell, mass, h)[0].copy()
+    perm = rng.permutation(n)
+    solver.permute(perm)
+    permuted = solver(moved[perm] + 0.01 * cell, mass[perm], h[perm])[0]
+    assert solver.builds == 2
+    assert np.array_equal(permuted, again[perm])
+    by_count = gravity.GravitySolver(G, 0.5, rebuild_displacement=np.inf, rebuild_interval=2)
+    for _ in range(5):
+        by_count(position, mass, h)
+    assert by_count.builds == 3                         # evaluations 1, 3, 5
+    with pytest.raises(ValueError, match="rebuild_interval"):
+        gravity.GravitySolver(G, 0.5, rebuild_interval=1.5)
+
+
+def test_thread_count_does_not_change_the_forces(sphere):
+    """Gather form: each particle's sum is independent of the schedule (bitwise)."""
+    import numba
+    if numba.config.NUMBA_NUM_THREADS < 2:
+        pytest.skip("needs NUMBA_NUM_THREADS >= 2")
+    position, mass, h = sphere["position"], sphere["mass"], sphere["h"]
+    n = position.shape[0]
+    threads = numba.get_num_threads()
+    acc, pot = np.empty((n, 3)), np.empty(n)
+    try:
+        numba.set_num_threads(1)
+        gravity.compute_gravity(position, mass, h, G, gravity.DEFAULT_THETA, acc, pot)
+    finally:
+        numba.set_num_threads(threads)
+    other = np.empty((n, 3)), np.empty(n)
+    gravity.compute_gravity(position, mass, h, G, gravity.DEFAULT_THETA, *other)
+    assert np.array_equal(acc, other[0]) and np.array_equal(pot, other[1])

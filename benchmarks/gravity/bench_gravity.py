@@ -42,7 +42,7 @@ import numpy as np
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 sys.path.insert(0, ROOT)
 
-from sph import gravity  # noqa: E402
+from sph.gravity import tree as gravity  # noqa: E402
 from sph.setup.bodies import particle_spacing, sphere_particles  # noqa: E402
 
 RADIUS = 1.0e4
@@ -122,7 +122,7 @@ def timed_tree(position, mass, h, theta, repeats, cpu_times=None, **options):
 def compile_times():
     """First call in fresh processes: empty cache (compile) and warm cache (load)."""
     code = ("import time, numpy as np; t0 = time.perf_counter(); "
-            "from sph import gravity as g; t1 = time.perf_counter(); "
+            "from sph.gravity import tree as g; t1 = time.perf_counter(); "
             "x = np.random.default_rng(0).random((2000, 3)); m = np.ones(2000); "
             "h = np.full(2000, 0.05); a = np.empty((2000, 3)); p = np.empty(2000); "
             "t2 = time.perf_counter(); g.compute_gravity(x, m, h, 1.0, 0.5, a, p); "

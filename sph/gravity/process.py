@@ -25,6 +25,14 @@ error set by the opening angle ``theta`` (``docs/gravity.md``: median relative f
 Self-gravity is 3D only (a 2D "gravity" of line masses is another physics); a scene with
 ``gravity.self_gravity: true`` and ``dim != 3`` is refused with an error naming the keys.
 The cost of the gravity evaluations is recorded in the run summary (``self_gravity``).
+
+Tree reuse. The process keeps one :class:`sph.gravity.tree.GravitySolver`: the octree's
+topology is rebuilt only when a particle has moved more than ``gravity.rebuild_displacement``
+(fraction of its leaf's Morton cell) since the build, or after ``gravity.rebuild_interval``
+evaluations (0 = no limit); in between the node moments are refitted to the current
+positions. The topology and the counters are part of the checkpoint (``checkpoint_state``),
+and follow the spatial re-sort of the particles (``permute``), so a resumed run makes the
+same rebuild decisions and gets the same forces bit for bit.
 """
 from __future__ import annotations
 
@@ -32,13 +40,24 @@ import time as _time
 
 import numpy as np
 
-from sph.gravity.tree import DEFAULT_THETA, GRAVITATIONAL_CONSTANT, compute_gravity
+from sph.gravity.tree import (DEFAULT_REBUILD_DISPLACEMENT, DEFAULT_REBUILD_INTERVAL,
+                              DEFAULT_THETA, GRAVITATIONAL_CONSTANT, GravitySolver)
 
 
 class SelfGravity:
-    """The self-gravity process (hooks: setup, add_rates, potential_energy, checkpoint, summary)."""
+    """The self-gravity process (hooks: setup, add_rates, potential_energy, permute,
+    checkpoint, summary).
 
-    def __init__(self, G: float = GRAVITATIONAL_CONSTANT, theta: float = DEFAULT_THETA):
+    ``rebuild_displacement`` / ``rebuild_interval`` (the tree-reuse rule, see
+    :class:`sph.gravity.tree.GravitySolver`): given here, or None to take the scene's
+    ``gravity.rebuild_displacement`` / ``gravity.rebuild_interval`` from ``sim.scene`` when
+    the process first needs them (the scene is attached to the simulation after the
+    processes are built), else the defaults of :mod:`sph.gravity.tree`.
+    """
+
+    def __init__(self, G: float = GRAVITATIONAL_CONSTANT, theta: float = DEFAULT_THETA,
+                 rebuild_displacement: float | None = None,
+                 rebuild_interval: int | None = None):
         if not G > 0.0:
             raise ValueError(f"self-gravity: G must be > 0 m^3 kg^-1 s^-2, got {G!r}")
         if not (0.0 < theta <= 1.0):
@@ -46,8 +65,32 @@ class SelfGravity:
                              f"in (0, 1]")
         self.G = float(G)
         self.theta = float(theta)
-        self.evaluations = 0
+        self.rebuild_displacement = rebuild_displacement
+        self.rebuild_interval = rebuild_interval
+        self.solver = None
         self.seconds = 0.0
+
+    def _solver(self, sim) -> GravitySolver:
+        if self.solver is None:
+            scene_keys = (getattr(sim, "scene", None) or {}).get("gravity", {})
+            if self.rebuild_displacement is None:
+                self.rebuild_displacement = scene_keys.get("rebuild_displacement",
+                                                           DEFAULT_REBUILD_DISPLACEMENT)
+            if self.rebuild_interval is None:
+                self.rebuild_interval = scene_keys.get("rebuild_interval",
+                                                       DEFAULT_REBUILD_INTERVAL)
+            try:
+                self.solver = GravitySolver(self.G, self.theta,
+                                            rebuild_displacement=self.rebuild_displacement,
+                                            rebuild_interval=self.rebuild_interval)
+            except ValueError as exc:
+                from sph.errors import SceneError
+                raise SceneError(f"scene keys gravity.rebuild_*: {exc}") from None
+        return self.solver
+
+    @property
+    def evaluations(self) -> int:
+        return self.solver.evaluations if self.solver is not None else 0
 
     def setup(self, sim) -> None:
         if sim.dim != 3:
@@ -60,14 +103,16 @@ class SelfGravity:
         sim.register("gravity_potential", np.zeros(n))
         sim._refresh_aliases()
 
-    def compute(self, sim) -> None:
-        """Fill the registered gravity arrays for the current positions."""
+    def compute(self, sim, targets=None) -> None:
+        """Fill the registered gravity arrays for the current positions (rows ``targets``
+        only when given: individual time steps)."""
         p = sim.particles
+        solver = self._solver(sim)
         start = _time.perf_counter()
-        compute_gravity(p.position, p.mass, p.smoothing_length, self.G, self.theta,
-                        sim.arrays["gravity_acceleration"], sim.arrays["gravity_potential"])
+        solver.evaluate(p.position, p.mass, p.smoothing_length,
+                        sim.arrays["gravity_acceleration"], sim.arrays["gravity_potential"],
+                        targets=targets)
         self.seconds += _time.perf_counter() - start
-        self.evaluations += 1
 
     def add_rates(self, sim) -> None:
         self.compute(sim)
@@ -76,21 +121,37 @@ class SelfGravity:
     def potential_energy(self, sim) -> float:
         return 0.5 * float(np.dot(sim.particles.mass, sim.arrays["gravity_potential"]))
 
+    def permute(self, sim, order) -> None:
+        # the registered arrays are permuted by the simulation; the tree follows its particles
+        if self.solver is not None:
+            self.solver.permute(order)
+
     def checkpoint_state(self, sim) -> dict:
-        # the arrays are registered with the simulation and saved with it; the counters here
-        return {"counters": np.array([float(self.evaluations), self.seconds])}
+        # the arrays are registered with the simulation and saved with it; the reused tree
+        # and the counters here, so that a resumed run rebuilds at the same steps
+        state = {"seconds": np.array([self.seconds])}
+        if self.solver is not None:
+            state.update({f"solver_{k}": v for k, v in self.solver.state().items()})
+        return state
 
     def restore_state(self, sim, state: dict) -> None:
-        self.evaluations = int(state["counters"][0])
-        self.seconds = float(state["counters"][1])
+        self.seconds = float(state.get("seconds", [0.0])[0])
+        solver_state = {k[7:]: v for k, v in state.items() if k.startswith("solver_")}
+        if solver_state:
+            self._solver(sim).restore(solver_state)
 
     def summary(self, sim) -> dict:
-        per_call = self.seconds / self.evaluations if self.evaluations else 0.0
+        solver = self.solver
+        evaluations = self.evaluations
+        per_call = self.seconds / evaluations if evaluations else 0.0
         return {"self_gravity": {
             "G": self.G, "theta": self.theta, "solver": "Barnes-Hut octree (sph.gravity.tree)",
-            "evaluations": self.evaluations, "seconds": self.seconds,
+            "evaluations": evaluations, "seconds": self.seconds,
             "seconds_per_evaluation": per_call,
             "fraction_of_sph_seconds": self.seconds / max(sim.sph_seconds, 1e-300),
+            "tree_builds": solver.builds if solver is not None else 0,
+            "rebuild_displacement": self.rebuild_displacement,
+            "rebuild_interval": self.rebuild_interval,
         }}
 
 

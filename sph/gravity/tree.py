@@ -87,6 +87,14 @@ DEFAULT_LEAF_SIZE = 16
 #: 32-64 was the best error per CPU second at N = 1e4 (benchmarks/gravity/README.md).
 DEFAULT_GROUP_SIZE = 64
 
+#: Default rebuild rule of GravitySolver (tree reuse): rebuild the topology when a particle
+#: has moved more than this fraction of its leaf's Morton cell since the build
+#: (benchmarks/gravity/README.md, "tree reuse"); refit the moments in between.
+DEFAULT_REBUILD_DISPLACEMENT = 0.25
+
+#: Default largest number of evaluations on one topology (0 = no limit).
+DEFAULT_REBUILD_INTERVAL = 0
+
 #: Support radius of the softening kernel in units of h (M4 cubic spline; as sph.kernels).
 SOFTENING_SUPPORT = 2.0
 
@@ -214,7 +222,7 @@ def _morton_keys(position):
         cy = min(int((position[i, 1] - lo[1]) * scale), n_cells - 1)
         cz = min(int((position[i, 2] - lo[2]) * scale), n_cells - 1)
         keys[i] = (_spread_bits(cx) << 2) | (_spread_bits(cy) << 1) | _spread_bits(cz)
-    return keys
+    return keys, side
 
 
 @njit(cache=True, inline="always")
@@ -233,7 +241,9 @@ def _grow(a, new_size):
 def _build_topology(sorted_keys, leaf_size):
     """Pre-order octree over Morton-sorted keys.
 
-    Returns (node_start, node_count, node_is_leaf, node_next, node_parent, n_nodes). ``node_next[k]`` is
+    Returns (node_start, node_count, node_is_leaf, node_next, node_parent, node_level,
+    n_nodes). The particles of node k share the first ``3 node_level[k]`` key bits, i.e. lie
+    in one Morton cell of side ``root side / 2**node_level[k]``. ``node_next[k]`` is
     the first node after k's subtree (``n_nodes`` for the last), so a walk that accepts or
     finishes node k continues at ``node_next[k]`` and one that opens it at ``k + 1``.
     """
@@ -243,6 +253,7 @@ def _build_topology(sorted_keys, leaf_size):
     node_count = np.empty(capacity, dtype=np.int64)
     node_parent = np.empty(capacity, dtype=np.int64)
     node_is_leaf = np.empty(capacity, dtype=np.bool_)
+    node_level = np.empty(capacity, dtype=np.int64)
     # pending subtrees: at most 8 per level are pending at once
     stack_start = np.empty(8 * (_MAX_LEVEL + 2), dtype=np.int64)
     stack_count = np.empty(8 * (_MAX_LEVEL + 2), dtype=np.int64)
@@ -269,6 +280,7 @@ def _build_topology(sorted_keys, leaf_size):
             node_count = _grow(node_count, capacity)
             node_parent = _grow(node_parent, capacity)
             node_is_leaf = _grow(node_is_leaf, capacity)
+            node_level = _grow(node_level, capacity)
         k = n_nodes
         n_nodes += 1
         node_start[k] = s
@@ -278,6 +290,7 @@ def _build_topology(sorted_keys, leaf_size):
         while c > leaf_size and level < _MAX_LEVEL and \
                 _octant(sorted_keys[s], level) == _octant(sorted_keys[s + c - 1], level):
             level += 1
+        node_level[k] = level
         if c <= leaf_size or level >= _MAX_LEVEL:
             node_is_leaf[k] = True
             continue
@@ -309,7 +322,7 @@ def _build_topology(sorted_keys, leaf_size):
     for k in range(n_nodes):
         node_next[k] = k + subtree[k]
     return (node_start[:n_nodes], node_count[:n_nodes], node_is_leaf[:n_nodes], node_next,
-            node_parent[:n_nodes], n_nodes)
+            node_parent[:n_nodes], node_level[:n_nodes], n_nodes)
 
 
 # columns of the packed per-node float table (one cache line-sized row per node)
@@ -404,33 +417,56 @@ def _node_moments(node_start, node_count, node_is_leaf, node_next, position, mas
 
 @njit(cache=True, parallel=True)
 def _tree_walk(order, position, mass, smoothing_length, G, theta, node_real, node_int,
-               node_count, groups, acceleration_out, potential_out):
+               node_count, groups, active, acceleration_out, potential_out, group_work):
     """Gather-form walk, one parallel iteration per group node (<= group_size particles).
 
     The group shares one walk (Barnes 1990, J. Comput. Phys. 87, 161): a node is accepted
     for the whole group when the criterion holds at the group's nearest possible point,
     ``d_group = |x_c,group - x_c,node| - b_max,group``, with ``h = h_max`` of the group,
-    so it also holds for every member. Each iteration writes only the rows
-    ``order[first .. first + count)`` of its own group.
+    so it also holds for every member. Only the members with ``active[a]`` (sorted order)
+    are summed and written (rows ``order[a]``); the acceptance decisions use the whole
+    group's moments and each member's sum runs over the same nodes in the same order, so a
+    member's result does not depend on which other members are active (bitwise).
+    ``group_work[g]`` receives the number of pair plus multipole interactions of group g
+    (a machine-independent cost, used to check the load balance). Each iteration writes only
+    its own rows, so the result does not depend on the thread count or the schedule.
     """
     n_nodes = node_real.shape[0]
     for g in prange(groups.shape[0]):
         group = groups[g]
         first = node_int[group, _FIRST]
         count = node_count[group]
+        n_active = 0
+        for a in range(first, first + count):
+            if active[a]:
+                n_active += 1
+        if n_active == 0:
+            group_work[g] = 0
+            continue
         gx = node_real[group, _COM_X]
         gy = node_real[group, _COM_Y]
         gz = node_real[group, _COM_Z]
         group_radius = node_real[group, _B_MAX]
         group_hmax = node_real[group, _H_MAX]
-        px = position[first:first + count, 0].copy()
-        py = position[first:first + count, 1].copy()
-        pz = position[first:first + count, 2].copy()
-        ph = smoothing_length[first:first + count]
-        ax = np.zeros(count)
-        ay = np.zeros(count)
-        az = np.zeros(count)
-        pot = np.zeros(count)
+        member = np.empty(n_active, dtype=np.int64)   # sorted indices of the active members
+        px = np.empty(n_active)
+        py = np.empty(n_active)
+        pz = np.empty(n_active)
+        ph = np.empty(n_active)
+        b = 0
+        for a in range(first, first + count):
+            if active[a]:
+                member[b] = a
+                px[b] = position[a, 0]
+                py[b] = position[a, 1]
+                pz[b] = position[a, 2]
+                ph[b] = smoothing_length[a]
+                b += 1
+        ax = np.zeros(n_active)
+        ay = np.zeros(n_active)
+        az = np.zeros(n_active)
+        pot = np.zeros(n_active)
+        work = 0
         k = 0
         while k < n_nodes:
             cx = node_real[k, _COM_X]
@@ -440,9 +476,9 @@ def _tree_walk(order, position, mass, smoothing_length, G, theta, node_real, nod
             dy = gy - cy
             dz = gz - cz
             d_group = np.sqrt(dx * dx + dy * dy + dz * dz) - group_radius
-            b = node_real[k, _B_MAX]
-            near = b + SOFTENING_SUPPORT * max(group_hmax, node_real[k, _H_MAX])
-            if d_group * theta > b and d_group > near:
+            b_node = node_real[k, _B_MAX]
+            near = b_node + SOFTENING_SUPPORT * max(group_hmax, node_real[k, _H_MAX])
+            if d_group * theta > b_node and d_group > near:
                 # multipole: monopole + traceless quadrupole about the node's centre of mass
                 m_node = node_real[k, _MASS]
                 qxx = node_real[k, _Q_XX]
@@ -451,7 +487,7 @@ def _tree_walk(order, position, mass, smoothing_length, G, theta, node_real, nod
                 qxy = node_real[k, _Q_XY]
                 qxz = node_real[k, _Q_XZ]
                 qyz = node_real[k, _Q_YZ]
-                for a in range(count):
+                for a in range(n_active):
                     ex = px[a] - cx
                     ey = py[a] - cy
                     ez = pz[a] - cz
@@ -468,6 +504,7 @@ def _tree_walk(order, position, mass, smoothing_length, G, theta, node_real, nod
                     ay[a] += qy * inv_r5 - radial * ey
                     az[a] += qz * inv_r5 - radial * ez
                     pot[a] -= m_node * inv_r + 0.5 * rqr * inv_r5
+                work += n_active
                 k = node_int[k, _NEXT]
             elif node_int[k, _LEAF_COUNT] >= 0:
                 s = node_int[k, _FIRST]
@@ -477,8 +514,8 @@ def _tree_walk(order, position, mass, smoothing_length, G, theta, node_real, nod
                     zj = position[j, 2]
                     hj = smoothing_length[j]
                     mj = mass[j]
-                    for a in range(count):
-                        if first + a == j:
+                    for a in range(n_active):
+                        if member[a] == j:
                             continue  # no self-interaction
                         ex = px[a] - xj
                         ey = py[a] - yj
@@ -492,11 +529,13 @@ def _tree_walk(order, position, mass, smoothing_length, G, theta, node_real, nod
                         ay[a] -= mj * force_over_r * ey
                         az[a] -= mj * force_over_r * ez
                         pot[a] += mj * phi
+                work += n_active * node_int[k, _LEAF_COUNT]
                 k = node_int[k, _NEXT]
             else:
                 k += 1
-        for a in range(count):
-            i = order[first + a]
+        group_work[g] = work
+        for a in range(n_active):
+            i = order[member[a]]
             acceleration_out[i, 0] = G * ax[a]
             acceleration_out[i, 1] = G * ay[a]
             acceleration_out[i, 2] = G * az[a]
@@ -545,20 +584,110 @@ def _gather_sorted(order, position, mass, smoothing_length):
 
 
 @njit(cache=True)
-def _tree_gravity(position, mass, smoothing_length, G, theta, leaf_size, group_size,
-                  acceleration_out, potential_out):
-    keys = _morton_keys(position)
+def _build_tree(position, leaf_size, group_size):
+    """Morton sort and topology: (order, node arrays, groups, leaf cell side per sorted row)."""
+    keys, side = _morton_keys(position)
     order = np.argsort(keys, kind="mergesort")
     sorted_keys = keys[order]
-    pos_s, m_s, h_s = _gather_sorted(order, position, mass, smoothing_length)
-    node_start, node_count, node_is_leaf, node_next, node_parent, n_nodes = _build_topology(
-        sorted_keys, leaf_size)
-    node_real, node_int = _node_moments(node_start, node_count, node_is_leaf, node_next,
-                                        pos_s, m_s, h_s)
+    node_start, node_count, node_is_leaf, node_next, node_parent, node_level, n_nodes = \
+        _build_topology(sorted_keys, leaf_size)
     groups = _group_nodes(node_count, node_is_leaf, node_parent, group_size)
-    _tree_walk(order, pos_s, m_s, h_s, G, theta, node_real, node_int, node_count, groups,
-               acceleration_out, potential_out)
-    return n_nodes
+    leaf_cell_side = np.empty(order.shape[0])
+    for k in range(n_nodes):
+        if node_is_leaf[k]:
+            cell = side * 0.5 ** node_level[k]
+            for a in range(node_start[k], node_start[k] + node_count[k]):
+                leaf_cell_side[a] = cell
+    return order, node_start, node_count, node_is_leaf, node_next, groups, leaf_cell_side
+
+
+@njit(cache=True, parallel=True)
+def _relative_displacement(order, position, position_at_build, leaf_cell_side):
+    """Largest ``|x_i - x_i(build)| / (side of i's leaf cell at the build)``."""
+    n = order.shape[0]
+    ratio = np.zeros(n)
+    for a in prange(n):
+        i = order[a]
+        dx = position[i, 0] - position_at_build[a, 0]
+        dy = position[i, 1] - position_at_build[a, 1]
+        dz = position[i, 2] - position_at_build[a, 2]
+        ratio[a] = np.sqrt(dx * dx + dy * dy + dz * dz) / leaf_cell_side[a]
+    return ratio.max() if n else 0.0
+
+
+#: Groups handed out per chunk by the dynamic schedule of the walk (numba
+#: ``parallel_chunksize``): small against the ~N/40 groups, so the threads finish together
+#: even when the groups' costs differ by 10x (clumps) or a core is shared.
+_WALK_CHUNK = 4
+#: Nodes per chunk of the moment pass (the first nodes, near the root, sum the most particles).
+_MOMENTS_CHUNK = 64
+
+
+class TreeTopology:
+    """The reusable part of an octree: the particle order and the node ranges.
+
+    ``order[a]`` is the particle in sorted row ``a``; node k holds the sorted rows
+    ``[node_start[k], node_start[k] + node_count[k])`` and its subtree is the node range
+    ``[k, node_next[k])``; ``groups`` are the walk's group nodes. ``position_at_build`` and
+    ``leaf_cell_side`` (sorted rows) measure how far the particles have moved since the
+    build. The moments are not stored: they are recomputed from the current positions on
+    every evaluation (the refit), so the node sizes used by the opening criterion are the
+    current ones and the criterion keeps its meaning however far the particles moved; only
+    the efficiency degrades (nodes grow and overlap).
+    """
+
+    FIELDS = ("order", "node_start", "node_count", "node_is_leaf", "node_next", "groups",
+              "leaf_cell_side", "position_at_build")
+
+    def __init__(self, **arrays):
+        for name in self.FIELDS:
+            setattr(self, name, arrays[name])
+
+    @classmethod
+    def build(cls, position, leaf_size=DEFAULT_LEAF_SIZE, group_size=DEFAULT_GROUP_SIZE):
+        order, start, count, is_leaf, nxt, groups, side = _build_tree(
+            position, int(leaf_size), int(group_size))
+        return cls(order=order, node_start=start, node_count=count, node_is_leaf=is_leaf,
+                   node_next=nxt, groups=groups, leaf_cell_side=side,
+                   position_at_build=np.ascontiguousarray(position[order]))
+
+    @property
+    def n(self):
+        return self.order.shape[0]
+
+    def relative_displacement(self, position):
+        """Largest displacement since the build in units of the particle's leaf cell."""
+        return float(_relative_displacement(self.order, position, self.position_at_build,
+                                            self.leaf_cell_side))
+
+    def permute(self, permutation):
+        """The particles were reordered, ``new[k] = old[permutation[k]]``: follow them."""
+        new_index = np.empty_like(permutation)
+        new_index[permutation] = np.arange(permutation.shape[0], dtype=permutation.dtype)
+        self.order = np.ascontiguousarray(new_index[self.order], dtype=np.int64)
+
+    def state(self):
+        return {name: getattr(self, name) for name in self.FIELDS}
+
+
+def _evaluate(topology, position, mass, smoothing_length, G, theta, active,
+              acceleration_out, potential_out):
+    """Refit the moments to the current positions and walk; returns the work per group."""
+    import numba
+    order = topology.order
+    pos_s, m_s, h_s = _gather_sorted(order, position, mass, smoothing_length)
+    active_sorted = np.ones(order.shape[0], dtype=np.bool_) if active is None \
+        else np.ascontiguousarray(active[order])
+    group_work = np.zeros(topology.groups.shape[0], dtype=np.int64)
+    with numba.parallel_chunksize(_MOMENTS_CHUNK):
+        node_real, node_int = _node_moments(topology.node_start, topology.node_count,
+                                            topology.node_is_leaf, topology.node_next,
+                                            pos_s, m_s, h_s)
+    with numba.parallel_chunksize(_WALK_CHUNK):
+        _tree_walk(order, pos_s, m_s, h_s, float(G), float(theta), node_real, node_int,
+                   topology.node_count, topology.groups, active_sorted, acceleration_out,
+                   potential_out, group_work)
+    return group_work
 
 
 # --- public API ---------------------------------------------------------------------------
@@ -588,8 +717,32 @@ def _check_inputs(position, mass, smoothing_length, acceleration_out, potential_
     return position, mass, smoothing_length
 
 
+def _check_parameters(theta, leaf_size, group_size):
+    if not (0.0 < theta <= 1.0):
+        raise ValueError(f"gravity: theta must be in (0, 1], got {theta}")
+    if leaf_size < 1 or group_size < 1:
+        raise ValueError(f"gravity: leaf_size and group_size must be >= 1, got {leaf_size}, "
+                         f"{group_size}")
+
+
+def _active_mask(targets, n):
+    """Boolean mask of the target particles (None: all), or ValueError for bad indices."""
+    if targets is None:
+        return None
+    targets = np.asarray(targets)
+    if targets.ndim != 1 or not (targets.size == 0 or np.issubdtype(targets.dtype, np.integer)):
+        raise ValueError("gravity: targets must be a 1-D array of particle indices")
+    if targets.size and (targets.min() < 0 or targets.max() >= n):
+        raise ValueError(f"gravity: targets must lie in [0, {n}), got "
+                         f"[{targets.min()}, {targets.max()}]")
+    mask = np.zeros(n, dtype=np.bool_)
+    mask[targets] = True
+    return mask
+
+
 def compute_gravity(position, mass, smoothing_length, G, theta, acceleration_out,
-                    potential_out, leaf_size=DEFAULT_LEAF_SIZE, group_size=DEFAULT_GROUP_SIZE):
+                    potential_out, leaf_size=DEFAULT_LEAF_SIZE, group_size=DEFAULT_GROUP_SIZE,
+                    targets=None):
     """Tree self-gravity: fill ``acceleration_out`` (N,3) m/s^2 and ``potential_out`` (N,) J/kg.
 
     position (N,3) m, mass (N,) kg, smoothing_length (N,) m (M4 kernel h, support 2h;
@@ -597,18 +750,20 @@ def compute_gravity(position, mass, smoothing_length, G, theta, acceleration_out
     module docstring for the exact criterion; ``DEFAULT_THETA`` is recommended). Cost
     O(N log N); the force error is set by theta (docs/gravity.md). ``leaf_size`` and
     ``group_size`` tune speed (and, for group_size, slightly the accuracy) only.
+    ``targets`` (optional integer indices): compute only these particles' rows (the sources
+    are always all particles); the other rows of the outputs are left untouched. A target's
+    row is bitwise the one of the full evaluation. The tree is built on every call; use
+    :class:`GravitySolver` to reuse it between calls.
     """
     position, mass, smoothing_length = _check_inputs(
         position, mass, smoothing_length, acceleration_out, potential_out)
-    if not (0.0 < theta <= 1.0):
-        raise ValueError(f"gravity: theta must be in (0, 1], got {theta}")
-    if leaf_size < 1 or group_size < 1:
-        raise ValueError(f"gravity: leaf_size and group_size must be >= 1, got {leaf_size}, "
-                         f"{group_size}")
+    _check_parameters(theta, leaf_size, group_size)
+    active = _active_mask(targets, position.shape[0])
     if position.shape[0] == 0:
         return None
-    _tree_gravity(position, mass, smoothing_length, float(G), float(theta), int(leaf_size),
-                  int(group_size), acceleration_out, potential_out)
+    topology = TreeTopology.build(position, leaf_size, group_size)
+    _evaluate(topology, position, mass, smoothing_length, G, theta, active,
+              acceleration_out, potential_out)
     return None
 
 
@@ -644,29 +799,110 @@ def potential_energy(mass, potential):
 
 
 class GravitySolver:
-    """Holds the output arrays and the parameters of repeated tree evaluations.
+    """Repeated tree evaluations that reuse the tree topology between calls.
 
     ``solver = GravitySolver(G, theta); acc, pot = solver(position, mass, h)``; the arrays
-    returned are reused on the next call with the same N (copy them to keep them).
+    returned are reused on the next call with the same N (copy them to keep them), or
+    ``solver.evaluate(position, mass, h, acc_out, pot_out, targets=None)`` fills arrays of
+    the caller's. The topology (Morton order, nodes, groups) is rebuilt only when
+
+    * there is none yet, or N changed;
+    * some particle moved more than ``rebuild_displacement`` times the side of its leaf's
+      Morton cell since the build (``TreeTopology.relative_displacement``); or
+    * ``rebuild_interval`` > 0 evaluations were done on it;
+
+    in between the node moments (masses, centres, quadrupoles, ``b_max``, ``h_max``) are
+    recomputed from the current positions, so the opening criterion uses the current node
+    sizes. ``rebuild_displacement = 0`` rebuilds on every call where anything moved.
+    ``builds``, ``evaluations``, ``evaluations_since_build`` and ``last_displacement``
+    record what was done; :meth:`state` / :meth:`restore` carry them and the topology, so
+    a restored solver makes the same decisions and gives the same forces bit for bit.
     """
 
     def __init__(self, G=GRAVITATIONAL_CONSTANT, theta=DEFAULT_THETA,
-                 leaf_size=DEFAULT_LEAF_SIZE, group_size=DEFAULT_GROUP_SIZE):
-        if not (0.0 < theta <= 1.0):
-            raise ValueError(f"gravity: theta must be in (0, 1], got {theta}")
+                 leaf_size=DEFAULT_LEAF_SIZE, group_size=DEFAULT_GROUP_SIZE,
+                 rebuild_displacement=DEFAULT_REBUILD_DISPLACEMENT,
+                 rebuild_interval=DEFAULT_REBUILD_INTERVAL):
+        _check_parameters(theta, leaf_size, group_size)
+        if not rebuild_displacement >= 0.0:
+            raise ValueError(f"gravity: rebuild_displacement must be >= 0, got "
+                             f"{rebuild_displacement!r}")
+        if int(rebuild_interval) != rebuild_interval or rebuild_interval < 0:
+            raise ValueError(f"gravity: rebuild_interval must be an integer >= 0, got "
+                             f"{rebuild_interval!r}")
         self.G = float(G)
         self.theta = float(theta)
         self.leaf_size = int(leaf_size)
         self.group_size = int(group_size)
+        self.rebuild_displacement = float(rebuild_displacement)
+        self.rebuild_interval = int(rebuild_interval)
+        self.topology = None
+        self.builds = 0
+        self.evaluations = 0
+        self.evaluations_since_build = 0
+        self.last_displacement = 0.0
+        self.last_group_work = np.zeros(0, dtype=np.int64)
         self._acceleration = np.empty((0, 3))
         self._potential = np.empty(0)
 
-    def __call__(self, position, mass, smoothing_length):
+    def __call__(self, position, mass, smoothing_length, targets=None):
         n = np.shape(position)[0]
         if self._potential.shape[0] != n:
             self._acceleration = np.empty((n, 3))
             self._potential = np.empty(n)
-        compute_gravity(position, mass, smoothing_length, self.G, self.theta,
-                        self._acceleration, self._potential, leaf_size=self.leaf_size,
-                        group_size=self.group_size)
+        self.evaluate(position, mass, smoothing_length, self._acceleration, self._potential,
+                      targets=targets)
         return self._acceleration, self._potential
+
+    def evaluate(self, position, mass, smoothing_length, acceleration_out, potential_out,
+                 targets=None):
+        """As :func:`compute_gravity`, on the reused (or rebuilt) topology."""
+        position, mass, smoothing_length = _check_inputs(
+            position, mass, smoothing_length, acceleration_out, potential_out)
+        n = position.shape[0]
+        active = _active_mask(targets, n)
+        if n == 0:
+            return
+        self._update_topology(position)
+        self.last_group_work = _evaluate(self.topology, position, mass, smoothing_length,
+                                         self.G, self.theta, active, acceleration_out,
+                                         potential_out)
+        self.evaluations += 1
+        self.evaluations_since_build += 1
+
+    def needs_rebuild(self, position) -> bool:
+        """The rebuild rule (see the class docstring); sets ``last_displacement``."""
+        if self.topology is None or self.topology.n != position.shape[0]:
+            return True
+        if 0 < self.rebuild_interval <= self.evaluations_since_build:
+            return True
+        self.last_displacement = self.topology.relative_displacement(position)
+        return self.last_displacement > self.rebuild_displacement
+
+    def _update_topology(self, position):
+        if self.needs_rebuild(position):
+            self.topology = TreeTopology.build(position, self.leaf_size, self.group_size)
+            self.builds += 1
+            self.evaluations_since_build = 0
+            self.last_displacement = 0.0
+
+    def permute(self, permutation):
+        """The caller reordered its particles (``new[k] = old[permutation[k]]``)."""
+        if self.topology is not None:
+            self.topology.permute(np.asarray(permutation, dtype=np.int64))
+
+    def state(self) -> dict:
+        out = {"counters": np.array([self.builds, self.evaluations,
+                                     self.evaluations_since_build], dtype=np.int64)}
+        if self.topology is not None:
+            out.update({f"tree_{k}": v for k, v in self.topology.state().items()})
+        return out
+
+    def restore(self, state: dict) -> None:
+        self.builds, self.evaluations, self.evaluations_since_build = (
+            int(v) for v in state["counters"])
+        if "tree_order" in state:
+            self.topology = TreeTopology(**{k: np.ascontiguousarray(state[f"tree_{k}"])
+                                            for k in TreeTopology.FIELDS})
+        else:
+            self.topology = None
