@@ -258,13 +258,171 @@ def scaling(sizes, n_subset=1000):
     return results
 
 
+# --- issue 13 item 3: thread scaling, tree reuse, active particles -----------------------
+
+def debris_state(path):
+    """Positions, masses, h and velocities of a post-impact snapshot (sph run impact)."""
+    from sph.io.snapshot import read_snapshot
+    p, attrs = read_snapshot(path)
+    return (np.ascontiguousarray(p.position), np.ascontiguousarray(p.mass),
+            np.ascontiguousarray(p.smoothing_length), np.ascontiguousarray(p.velocity),
+            float(attrs["time"]))
+
+
+def static_split_share(group_work):
+    """Share of the work that numba's default (static, contiguous halves) prange schedule
+    gives the busier of 2 threads: 0.5 is perfect balance, the speed-up limit is 1/share."""
+    w = np.asarray(group_work, dtype=float)
+    first = w[: (w.size + 1) // 2].sum() / w.sum()
+    return max(first, 1.0 - first)
+
+
+def timed_walks(position, mass, h, threads_list, repeats, chunk):
+    """Interleaved wall times of full evaluations (build + walk) per thread count."""
+    import numba
+    acc = np.empty((position.shape[0], 3))
+    pot = np.empty(position.shape[0])
+    saved = gravity._WALK_CHUNK, gravity._MOMENTS_CHUNK
+    gravity._WALK_CHUNK, gravity._MOMENTS_CHUNK = chunk, (chunk and saved[1])
+    times = {t: [] for t in threads_list}
+    cpu = {t: [] for t in threads_list}
+    try:
+        for _ in range(repeats):
+            for t in threads_list:
+                numba.set_num_threads(t)
+                c0 = time.process_time()
+                t0 = time.perf_counter()
+                gravity.compute_gravity(position, mass, h, G, gravity.DEFAULT_THETA, acc, pot)
+                times[t].append(time.perf_counter() - t0)
+                cpu[t].append(time.process_time() - c0)
+    finally:
+        gravity._WALK_CHUNK, gravity._MOMENTS_CHUNK = saved
+        numba.set_num_threads(max(threads_list))
+    return times, cpu
+
+
+def thread_scaling(n, repeats, debris_path=None):
+    """1 vs 2 threads, interleaved, with the dynamic chunked schedule and with numba's
+    static one (the schedule before issue 13); best and median wall time, and the
+    machine-independent balance of the static split from the per-group work."""
+    import numba
+    fields = {"uniform_sphere": uniform_sphere(n)[:3], "clumpy_debris": clumpy_field(n)[:3]}
+    if debris_path:
+        fields["impact_debris"] = debris_state(debris_path)[:3]
+    threads_list = [1, 2] if numba.get_num_threads() >= 2 else [1]
+    results = []
+    for name, (position, mass, h) in fields.items():
+        solver = gravity.GravitySolver(G, gravity.DEFAULT_THETA)
+        solver(position, mass, h)
+        share = static_split_share(solver.last_group_work)
+        for schedule, chunk in (("dynamic", gravity._WALK_CHUNK), ("static", 0)):
+            times, cpu = timed_walks(position, mass, h, threads_list, repeats, chunk)
+            for t in threads_list:
+                row = {"distribution": name, "n": int(position.shape[0]), "threads": t,
+                       "schedule": schedule, "repeats": repeats,
+                       "wall_best_s": float(np.min(times[t])),
+                       "wall_median_s": float(np.median(times[t])),
+                       "cpu_median_s": float(np.median(cpu[t])),
+                       "static_split_busier_share": share,
+                       "interactions": int(solver.last_group_work.sum()),
+                       "load_average_1min": os.getloadavg()[0]}
+                results.append(row)
+                print(json.dumps(row), flush=True)
+    return results
+
+
+def _errors_against(acc, reference):
+    e = relative_errors(acc, reference)
+    return float(np.median(e)), float(np.percentile(e, 99))
+
+
+def reuse_scan(n, debris_path=None, fractions=(0.0, 0.1, 0.25, 0.5, 1.0, 2.0)):
+    """Force error and cost of a refitted tree against how far the particles moved.
+
+    The tree is built at t = 0; the particles then move as x0 + v t with t chosen so that
+    the largest displacement is ``fraction`` leaf cells (TreeTopology.relative_displacement).
+    Uniform sphere: random isotropic velocities (every particle leaves its cell in a random
+    direction: the worst case for node overlap). Debris: the snapshot's own velocities.
+    Reference: the direct sum at the moved positions; cost: interactions and CPU time of the
+    refitted walk against a tree built at the moved positions.
+    """
+    fields = {}
+    position, mass, h = uniform_sphere(n)
+    velocity = np.random.default_rng(4).normal(size=position.shape)
+    fields["uniform_sphere_random_motion"] = (position, mass, h, velocity)
+    if debris_path:
+        fields["impact_debris"] = debris_state(debris_path)[:4]
+    results = []
+    for name, (x0, mass, h, velocity) in fields.items():
+        topology = gravity.TreeTopology.build(x0)
+        unit = topology.relative_displacement(x0 + velocity)   # displacement per unit t
+        nn = x0.shape[0]
+        acc, pot = np.empty((nn, 3)), np.empty(nn)
+        for fraction in fractions:
+            moved = x0 + velocity * (fraction / unit)
+            reference, pot_ref = np.empty((nn, 3)), np.empty(nn)
+            gravity.direct_gravity(moved, mass, h, G, reference, pot_ref)
+            row = {"distribution": name, "n": int(nn), "max_displacement_leaf_cells":
+                   topology.relative_displacement(moved)}
+            for label, topo in (("refit", topology), ("rebuilt", gravity.TreeTopology.build(moved))):
+                c0 = time.process_time()
+                work = gravity._evaluate(topo, moved, mass, h, G, gravity.DEFAULT_THETA, None,
+                                         acc, pot)
+                row[f"{label}_cpu_s"] = time.process_time() - c0
+                row[f"{label}_interactions"] = int(work.sum())
+                row[f"{label}_force_median"], row[f"{label}_force_p99"] = _errors_against(
+                    acc, reference)
+            results.append(row)
+            print(json.dumps(row), flush=True)
+    return results
+
+
+def stage_costs(n, repeats):
+    """CPU time of a fresh build + evaluation against a refit-only evaluation, and of an
+    evaluation for 10 % / 1 % of the particles (targets), one thread, uniform sphere."""
+    import numba
+    threads = numba.get_num_threads()
+    numba.set_num_threads(1)
+    position, mass, h = uniform_sphere(n)
+    acc, pot = np.empty((n, 3)), np.empty(n)
+    rng = np.random.default_rng(6)
+    solver = gravity.GravitySolver(G, gravity.DEFAULT_THETA, rebuild_displacement=np.inf)
+    solver(position, mass, h)
+    rows = {}
+    cases = {"build_and_walk": lambda: gravity.compute_gravity(
+                 position, mass, h, G, gravity.DEFAULT_THETA, acc, pot),
+             "build_only": lambda: gravity.TreeTopology.build(position),
+             "refit_and_walk": lambda: solver(position, mass, h)}
+    for share in (0.1, 0.01):
+        targets = np.sort(rng.choice(n, int(share * n), replace=False))
+        cases[f"refit_and_walk_targets_{share:g}"] = (
+            lambda t=targets: solver(position, mass, h, targets=t))
+    for label, call in cases.items():
+        cpu = []
+        for _ in range(repeats):
+            c0 = time.process_time()
+            call()
+            cpu.append(time.process_time() - c0)
+        rows[label] = {"cpu_median_s": float(np.median(cpu)), "cpu_best_s": float(np.min(cpu))}
+        print(label, json.dumps(rows[label]), flush=True)
+    numba.set_num_threads(threads)
+    return {"n": n, "threads": 1, "repeats": repeats, "cases": rows}
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("-o", "--output",
                         default=os.path.join(ROOT, "benchmarks", "gravity", "results.json"))
     parser.add_argument("--quick", action="store_true", help="N <= 3e4 only, fewer repeats")
     parser.add_argument("--max-n", type=float, default=1e6)
-    parser.add_argument("--sections", default="compile,theta,tuning,threads,scaling")
+    parser.add_argument("--sections", default="compile,theta,tuning,threads,scaling",
+                        help="comma list; also: parallel (1 vs 2 threads, schedules), reuse "
+                             "(error vs displacement since the build), stages (build / refit "
+                             "/ targets cost)")
+    parser.add_argument("--debris", help="post-impact snapshot (final.h5 of "
+                                         "'sph run impact --set impact.n_target=3000')")
+    parser.add_argument("--n-threads-test", type=float, default=1e5)
+    parser.add_argument("--repeats", type=int, default=7)
     args = parser.parse_args()
     sections = args.sections.split(",")
     sizes = [n for n in (10_000, 30_000, 100_000, 300_000, 1_000_000) if n <= args.max_n]
@@ -291,6 +449,13 @@ def main():
         report["threads"] = thread_scan([10_000] if args.quick else [10_000, 100_000], 5)
     if "scaling" in sections:
         report["scaling"] = scaling(sizes)
+    if "parallel" in sections:
+        report["thread_scaling"] = thread_scaling(int(args.n_threads_test), args.repeats,
+                                                  args.debris)
+    if "reuse" in sections:
+        report["reuse"] = reuse_scan(10_000, args.debris)
+    if "stages" in sections:
+        report["stages"] = stage_costs(int(args.n_threads_test), args.repeats)
     with open(args.output, "w") as fh:
         json.dump(report, fh, indent=1)
     print("wrote", args.output)

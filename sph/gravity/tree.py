@@ -58,8 +58,27 @@ summed particle by particle with the softened kernel. The multipole field of a n
     a   = -G [ M r / r^3 - Q r / r^5 + 5/2 (r.Q.r) r / r^7 ].
 
 The walk is in gather form: one parallel iteration per group, which writes only its own
-particles' accelerations and potentials. Tree forces are not exactly pair-antisymmetric,
-so total momentum is conserved only to the force error (see ``docs/gravity.md``).
+particles' accelerations and potentials, so the result does not depend on the number of
+threads or the schedule (bitwise). The groups are handed to the threads in small chunks
+on demand (numba ``parallel_chunksize``): with numba's default static split into
+contiguous halves the busier thread got 61 % of the work of a clumpy field at N = 1e5
+(group costs differ by up to 25x). Leaf pairs are summed in two passes, a branch-free
+(SIMD) pass for the Newtonian pairs ``r >= 2h`` and a pass for the few softened ones, with
+the same operations as a single pass (same bits). Tree forces are not exactly
+pair-antisymmetric, so total momentum is conserved only to the force error (see
+``docs/gravity.md``).
+
+Active particles. ``targets`` (particle indices) restricts the walk to the groups holding
+a target and the sums to the targets; the acceptance decisions use the whole group, so a
+target's result is bitwise that of the full evaluation.
+
+Tree reuse (:class:`GravitySolver`). The topology (:class:`TreeTopology`: Morton order,
+node ranges, groups) is kept between calls and rebuilt only when a particle has moved more
+than ``rebuild_displacement`` times the side of its leaf's Morton cell, or after
+``rebuild_interval`` evaluations; every evaluation recomputes ("refits") the node moments,
+including ``b_max`` and ``h_max``, from the current positions, so the criterion above is
+evaluated with the current node sizes and keeps its meaning; what degrades with the
+displacement is the cost (nodes grow and overlap), not the validity of the expansion.
 
 Accuracy and cost (measured, ``benchmarks/gravity/``): see ``docs/gravity.md``. The default
 ``theta = DEFAULT_THETA`` keeps the median relative force error below 1e-3 for a uniform
@@ -466,6 +485,8 @@ def _tree_walk(order, position, mass, smoothing_length, G, theta, node_real, nod
         ay = np.zeros(n_active)
         az = np.zeros(n_active)
         pot = np.zeros(n_active)
+        pair_r = np.empty(n_active)
+        pair_near = np.empty(n_active, dtype=np.bool_)
         work = 0
         k = 0
         while k < n_nodes:
@@ -514,20 +535,38 @@ def _tree_walk(order, position, mass, smoothing_length, G, theta, node_real, nod
                     zj = position[j, 2]
                     hj = smoothing_length[j]
                     mj = mass[j]
+                    # pass 1, branch-free (SIMD): the Newtonian pairs r >= 2h; the others
+                    # (inside the kernel, self, coincident) add an exact zero here
+                    n_near = 0
                     for a in range(n_active):
-                        if member[a] == j:
-                            continue  # no self-interaction
                         ex = px[a] - xj
                         ey = py[a] - yj
                         ez = pz[a] - zj
                         r = np.sqrt(ex * ex + ey * ey + ez * ez)
+                        near = r < SOFTENING_SUPPORT * max(ph[a], hj) or r == 0.0
+                        inv_r = 1.0 / (1.0 if near else r)
+                        force_over_r = 0.0 if near else inv_r * inv_r * inv_r
+                        ax[a] -= mj * force_over_r * ex
+                        ay[a] -= mj * force_over_r * ey
+                        az[a] -= mj * force_over_r * ez
+                        pot[a] -= mj * (0.0 if near else inv_r)
+                        pair_r[a] = r
+                        pair_near[a] = near
+                        n_near += near
+                    if n_near == 0:
+                        continue
+                    # pass 2: the softened pairs, the same function as the direct sum
+                    for a in range(n_active):
+                        if not pair_near[a] or member[a] == j:
+                            continue  # far (done) or self
+                        r = pair_r[a]
                         h = max(ph[a], hj)
                         if r == 0.0 and h == 0.0:
                             continue  # coincident unsoftened points: undefined, skipped
                         force_over_r, phi = softened_pair(r, h)
-                        ax[a] -= mj * force_over_r * ex
-                        ay[a] -= mj * force_over_r * ey
-                        az[a] -= mj * force_over_r * ez
+                        ax[a] -= mj * force_over_r * (px[a] - xj)
+                        ay[a] -= mj * force_over_r * (py[a] - yj)
+                        az[a] -= mj * force_over_r * (pz[a] - zj)
                         pot[a] += mj * phi
                 work += n_active * node_int[k, _LEAF_COUNT]
                 k = node_int[k, _NEXT]
