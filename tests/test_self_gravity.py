@@ -112,3 +112,21 @@ def test_hydrostatic_body_stays_put(run_scene_cached):
     assert 0.8 * body["central_pressure"] < pc0 < body["central_pressure"]
     assert abs(summary["energy_error"]) < 1e-3
     assert summary["self_gravity"]["evaluations"] == summary["steps"] + 1
+
+
+def test_tree_reuse_follows_the_scene_keys():
+    """gravity.rebuild_* reach the process through sim.scene: with rebuild_interval = 1 every
+    evaluation rebuilds; with the default rule unmoved particles reuse the tree, and the
+    reused tree gives the same field bit for bit (same topology, same positions)."""
+    from sph.scene import load_scene
+    scene = load_scene("hydrostatic_body", ["gravity.rebuild_interval=1"])
+    assert scene["gravity"]["rebuild_displacement"] == 0.25
+    for interval, builds in ((1, 2), (0, 1)):
+        sim, proc, *_ = _uniform_sphere_sim(n=1000, n_probe=10)
+        sim.scene = {"gravity": dict(scene["gravity"], rebuild_interval=interval)}
+        proc.add_rates(sim)
+        first = sim.arrays["gravity_acceleration"].copy()
+        proc.add_rates(sim)
+        assert proc.solver.builds == builds
+        assert np.array_equal(sim.arrays["gravity_acceleration"], first)
+        assert proc.summary(sim)["self_gravity"]["tree_builds"] == builds
