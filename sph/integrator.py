@@ -31,6 +31,15 @@ import math
 import numpy as np
 from numba import njit, prange
 
+#: Default limiter factors (scene keys time.courant, time.acceleration_factor,
+#: time.energy_factor; the scene defaults and Simulation's take them from here). Courant 0.6,
+#: i.e. dt = 0.3 h / c at rest (the signal speed counts c_i + c_j): the largest that kept an
+#: intact-basalt impact's M_lr, damage field and energy error (2-4e-4) inside their error bars
+#: (benchmarks/timestep/README.md; it was 0.3, the linearised leapfrog limit is 3.6).
+DEFAULT_COURANT = 0.6
+DEFAULT_ACCELERATION_FACTOR = 0.25
+DEFAULT_ENERGY_FACTOR = 0.3
+
 #: u_floor = ENERGY_FLOOR_FRACTION * c^2 in the energy limiter
 ENERGY_FLOOR_FRACTION = 1.0e-4
 #: when a scene sets no dt_min, the run stops if dt falls below this fraction of its

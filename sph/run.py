@@ -70,7 +70,9 @@ def build_processes(scene: dict, particles, materials):
     gravity = scene["gravity"]
     if gravity.get("self_gravity"):
         from sph.gravity.process import SelfGravity
-        processes.append(SelfGravity(gravity["G"], gravity["theta"]))
+        processes.append(SelfGravity(gravity["G"], gravity["theta"],
+                                     rebuild_displacement=gravity["rebuild_displacement"],
+                                     rebuild_interval=gravity["rebuild_interval"]))
     if gravity.get("external"):
         from sph.boundaries import ExternalGravity
         processes.append(ExternalGravity(gravity["external"]))

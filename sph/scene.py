@@ -21,6 +21,7 @@ from sph.yaml_loader import load_yaml
 
 from sph.constants import GRAVITATIONAL_CONSTANT
 from sph.errors import SceneError
+from sph.integrator import DEFAULT_ACCELERATION_FACTOR, DEFAULT_COURANT, DEFAULT_ENERGY_FACTOR
 from sph.gravity.tree import DEFAULT_REBUILD_DISPLACEMENT, DEFAULT_REBUILD_INTERVAL
 from sph.neighbours import DEFAULT_MAX_NEIGHBOURS, DEFAULT_NEIGHBOUR_SKIN
 from sph.materials import MODEL_TABLES, PARAMETER_NAMES, MaterialTable
@@ -51,8 +52,8 @@ DEFAULTS = {
     # 4000 -> 8000 0.03-0.07) and the damage field by < 0.005 (scatter 0.01), with energy
     # errors 2-4e-4; 0.9 passes 1e-3 and saves only 1.3x more steps (the damage limiter
     # binds). 1.8x fewer steps than 0.3.
-    "time": {"courant": 0.6, "acceleration_factor": 0.25, "energy_factor": 0.3,
-             "dt_min": 0.0},
+    "time": {"courant": DEFAULT_COURANT, "acceleration_factor": DEFAULT_ACCELERATION_FACTOR,
+             "energy_factor": DEFAULT_ENERGY_FACTOR, "dt_min": 0.0},
     "stop": {"max_steps": 10_000_000},
     "output": {"snapshots": True, "diagnostics_interval_steps": 10, "xdmf": True,
                "checkpoint_interval_steps": 2000},

@@ -29,7 +29,8 @@ from sph.scheme import fluid
 from sph.diagnostics import ConservationLog, NumericalInstability, check_state, conserved_quantities
 from sph.eos import update_pressure
 from sph.materials import DENSITY_FLOOR_FRACTION, EOS_MURNAGHAN, RHO0
-from sph.integrator import DT_COLLAPSE_FRACTION, HYDRO_LIMITERS, drift, hydro_time_step, kick
+from sph.integrator import (DEFAULT_ACCELERATION_FACTOR, DEFAULT_COURANT, DEFAULT_ENERGY_FACTOR,
+                            DT_COLLAPSE_FRACTION, HYDRO_LIMITERS, drift, hydro_time_step, kick)
 from sph.neighbours import (DEFAULT_MAX_NEIGHBOURS, DEFAULT_NEIGHBOUR_SKIN, NeighbourList,
                             NeighbourOverflow)
 
@@ -73,7 +74,9 @@ class Simulation:
     def __init__(self, particles, materials, dim: int, *, kernel: int, eta: float,
                  h_min: float = 0.0, h_max: float = np.inf, density_mode: int = 0,
                  av_alpha: float = 1.0, av_beta: float = 2.0, balsara: bool = True,
-                 courant: float = 0.3, accel_factor: float = 0.25, energy_factor: float = 0.3,
+                 courant: float = DEFAULT_COURANT,
+                 accel_factor: float = DEFAULT_ACCELERATION_FACTOR,
+                 energy_factor: float = DEFAULT_ENERGY_FACTOR,
                  dt_min: float = 0.0, dt_max: float = np.inf, max_neighbours: int = DEFAULT_MAX_NEIGHBOURS,
                  neighbour_skin: float = DEFAULT_NEIGHBOUR_SKIN, resort_interval: int = 25, scheme=None,
                  processes=(), individual_steps: bool = False, max_level: int | None = None,

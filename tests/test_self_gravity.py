@@ -115,15 +115,21 @@ def test_hydrostatic_body_stays_put(run_scene_cached):
 
 
 def test_tree_reuse_follows_the_scene_keys():
-    """gravity.rebuild_* reach the process through sim.scene: with rebuild_interval = 1 every
-    evaluation rebuilds; with the default rule unmoved particles reuse the tree, and the
-    reused tree gives the same field bit for bit (same topology, same positions)."""
+    """gravity.rebuild_* reach the process (sph.run.build_processes passes them): with
+    rebuild_interval = 1 every evaluation rebuilds; with the default rule unmoved particles
+    reuse the tree, and the reused tree gives the same field bit for bit (same topology, same
+    positions)."""
+    from sph.gravity.process import SelfGravity
+    from sph.run import build_processes
     from sph.scene import load_scene
     scene = load_scene("hydrostatic_body", ["gravity.rebuild_interval=1"])
     assert scene["gravity"]["rebuild_displacement"] == 0.25
+    _, built = build_processes(scene, None, None)
+    gravity = next(p for p in built if isinstance(p, SelfGravity))
+    assert gravity.rebuild_interval == 1 and gravity.rebuild_displacement == 0.25
     for interval, builds in ((1, 2), (0, 1)):
         sim, proc, *_ = _uniform_sphere_sim(n=1000, n_probe=10)
-        sim.scene = {"gravity": dict(scene["gravity"], rebuild_interval=interval)}
+        proc.rebuild_interval = interval
         proc.add_rates(sim)
         first = sim.arrays["gravity_acceleration"].copy()
         proc.add_rates(sim)

@@ -48,16 +48,14 @@ class SelfGravity:
     """The self-gravity process (hooks: setup, add_rates, potential_energy, permute,
     checkpoint, summary).
 
-    ``rebuild_displacement`` / ``rebuild_interval`` (the tree-reuse rule, see
-    :class:`sph.gravity.tree.GravitySolver`): given here, or None to take the scene's
-    ``gravity.rebuild_displacement`` / ``gravity.rebuild_interval`` from ``sim.scene`` when
-    the process first needs them (the scene is attached to the simulation after the
-    processes are built), else the defaults of :mod:`sph.gravity.tree`.
+    ``rebuild_displacement`` / ``rebuild_interval``: the tree-reuse rule (see
+    :class:`sph.gravity.tree.GravitySolver`; a scene's ``gravity.rebuild_*`` keys, passed by
+    :func:`sph.run.build_processes`), the defaults of :mod:`sph.gravity.tree` when omitted.
     """
 
     def __init__(self, G: float = GRAVITATIONAL_CONSTANT, theta: float = DEFAULT_THETA,
-                 rebuild_displacement: float | None = None,
-                 rebuild_interval: int | None = None):
+                 rebuild_displacement: float = DEFAULT_REBUILD_DISPLACEMENT,
+                 rebuild_interval: int = DEFAULT_REBUILD_INTERVAL):
         if not G > 0.0:
             raise ValueError(f"self-gravity: G must be > 0 m^3 kg^-1 s^-2, got {G!r}")
         if not (0.0 < theta <= 1.0):
@@ -72,13 +70,6 @@ class SelfGravity:
 
     def _solver(self, sim) -> GravitySolver:
         if self.solver is None:
-            scene_keys = (getattr(sim, "scene", None) or {}).get("gravity", {})
-            if self.rebuild_displacement is None:
-                self.rebuild_displacement = scene_keys.get("rebuild_displacement",
-                                                           DEFAULT_REBUILD_DISPLACEMENT)
-            if self.rebuild_interval is None:
-                self.rebuild_interval = scene_keys.get("rebuild_interval",
-                                                       DEFAULT_REBUILD_INTERVAL)
             try:
                 self.solver = GravitySolver(self.G, self.theta,
                                             rebuild_displacement=self.rebuild_displacement,
