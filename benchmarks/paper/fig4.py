@@ -80,6 +80,8 @@ def one(target_type, n, work):
             "nbody_t_end_s": r.get("t_end"), "nbody_wall_time_s": r.get("wall_time_s"),
             "n_bodies": h.get("n_bodies"), "n_bodies_final": r.get("n_bodies"),
             "paper_M_lr_over_M_tot_800s": PAPER[target_type],
+            "row_date_utc": time.strftime("%Y-%m-%dT%H:%MZ", time.gmtime()),
+            "row_cpu": _cpu_model(),
             "n3000_energy_balance": LOWRES_3000[target_type]}
 
 
