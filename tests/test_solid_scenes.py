@@ -183,7 +183,7 @@ def test_cliff_collapse_mu_of_I_close_to_constant_friction(run_scene_cached):
 @pytest.mark.slow
 @pytest.mark.parametrize("overrides, aspect_ratio", [
     (["output.snapshots=false"], 0.5),                 # the scene's defaults: 40 across H_0
-    (cliff_overrides(2.0, 60), 2.0)])
+    (cliff_overrides(2.0, 60), 2.0)], ids=["scene_defaults_a0.5_n40", "a2_n60"])
 def test_cliff_collapse_resolved_runout(run_scene_cached, overrides, aspect_ratio):
     """The best agreement reached (benchmarks/cliff/README.md), within 5 % of 1.8 a: the scene
     at its defaults (a = 0.5, 40 particles across H_0, 3200 particles, ~3-5 min) measured
