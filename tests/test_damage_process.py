@@ -241,12 +241,14 @@ def test_rod_fragment_count_grows_with_strain_rate(rod_runs):
 def test_resume_reproduces_damage_exactly(tmp_path):
     from sph.checkpoint import load_checkpoint
     base = ["initial_conditions.parameters.n_along=80", "stop.t_end=3.0e-6",
-            "output.checkpoint_interval_steps=40", "initial_conditions.parameters.strain_rate=300"]
+            "output.checkpoint_interval_steps=10", "initial_conditions.parameters.strain_rate=300"]
     full = tmp_path / "full"
     run_scene(rod_scene(*base), str(full))
-    # the interrupted run: stop after the first checkpoint, then resume to t_end
+    # the interrupted run: stop 5 steps after a checkpoint (step 10; the whole run takes ~35
+    # steps at the default Courant number), then resume to t_end
     part = tmp_path / "part"
-    run_scene(rod_scene(*base, "stop.max_steps=60"), str(part))
+    interrupted = run_scene(rod_scene(*base, "stop.max_steps=15"), str(part))
+    assert interrupted["termination"] == "max_steps"
     run_scene(rod_scene(*base), str(part), resume=True)
     with h5py.File(full / "final.h5") as a, h5py.File(part / "final.h5") as b:
         ia = np.argsort(a["particles/id"][:])

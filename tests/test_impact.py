@@ -17,7 +17,8 @@ import numpy as np
 import pytest
 
 SMALL = ["impact.n_target=300", "impact.projectile_radius=3000", "output.snapshots=false",
-         "stop.max_steps=60"]
+         "stop.max_steps=30"]   # 30 steps at the default Courant 0.6 span the model time that
+#                               60 steps did at 0.3, where the errors below were measured
 
 
 def _run(tmp_path_factory, name, sets):

@@ -146,15 +146,19 @@ def test_extreme_case_quick(tmp_path, name):
     """The outcome the suite documents (benchmarks/extreme/README.md,
     docs/impact_and_stability.md): every one of the eight cases runs stably -- at
     n_target = 1000 each reaches its stop with |energy error| <= 2e-4, momentum error
-    <= 4e-5 and angular momentum error <= 8e-3. None is documented to stop with a named
+    <= 4e-5 and angular momentum error <= 8e-3 (at the default Courant number 0.6 as at 0.3:
+    benchmarks/timestep/extreme_courant_0.6.json). None is documented to stop with a named
     failure, so a run that stops as unstable fails here (with the check's message).
 
-    Quick version (300 target particles, 40 steps; measured: each ends at max_steps, |energy
-    error| <= 1.7e-4 (head_on), momentum <= 4.7e-6 (the tree gravity of the 500 km target and
-    the tiny projectile), angular momentum <= 2.0e-3): bounds 1e-3 on energy (the suite's
-    2e-4 to the stop, with room for a coarser run), 1e-4 on momentum, 1e-2 on angular
-    momentum (the suite's 8e-3: deviatoric forces are not central, tree gravity is not
-    antisymmetric), mass to round-off.
+    Quick version (300 target particles, 40 steps; measured at Courant 0.3: each ends at
+    max_steps, |energy error| <= 1.7e-4 (head_on), momentum <= 4.7e-6 (the tree gravity of
+    the 500 km target and the tiny projectile), angular momentum <= 2.0e-3; at the default
+    0.6 the 40 steps span twice the model time and the angular momentum error of the coarse
+    targets reaches 1.03e-2 (rubble friction, 1 m and 500 km targets)): bounds 1e-3 on
+    energy (the suite's 2e-4 to the stop, with room for a coarser run), 1e-4 on momentum,
+    2e-2 on angular momentum (deviatoric forces are not central and tree gravity is not
+    antisymmetric, so it is conserved only to a resolution-dependent error: 1.03e-2 at 300
+    particles here against <= 7.7e-3 at 1000 to the stop), mass to round-off.
     """
     from sph.run import run_scene
     from sph.scene import load_scene
@@ -167,5 +171,5 @@ def test_extreme_case_quick(tmp_path, name):
     assert not os.path.exists(tmp_path / "last_good.h5")
     assert abs(summary["energy_error"]) < 1e-3
     assert summary["momentum_error"] < 1e-4
-    assert abs(summary["angular_momentum_error"]) < 1e-2
+    assert abs(summary["angular_momentum_error"]) < 2e-2
     assert summary["mass_error"] < 1e-12      # the sum order changes with re-sorting
