@@ -47,8 +47,9 @@ and the settling criterion and the diagnostics see a synchronised state.
 
 Supported physics: the fluid scheme with self-gravity, external gravity and walls. The
 strength (stress tensor), damage and porosity processes are refused (their rates are not
-yet evaluated for the active particles only). Self-gravity is evaluated for all particles
-at every sub-step (its solver has no active subset yet) and used for the active ones.
+yet evaluated for the active particles only). Self-gravity is evaluated for the active
+particles only (the tree's target subset; sources are all particles), and for all at the
+synchronising end of a cycle.
 """
 from __future__ import annotations
 

@@ -106,7 +106,12 @@ class SelfGravity:
         self.seconds += _time.perf_counter() - start
 
     def add_rates(self, sim) -> None:
-        self.compute(sim)
+        # individual time steps (sph.individual_steps) set sim.active to the particles whose
+        # rates are being renewed: only their rows are evaluated (sources are all particles);
+        # the others keep the field of their own last evaluation, as they keep their rates
+        active = getattr(sim, "active", None)
+        subset = active is not None and active.size < sim.particles.n
+        self.compute(sim, targets=active if subset else None)
         sim.acceleration += sim.arrays["gravity_acceleration"]
 
     def potential_energy(self, sim) -> float:
