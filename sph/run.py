@@ -223,6 +223,9 @@ class RunLoop:
         self.wall_before = 0.0           # wall time of earlier segments (a resumed run)
         self.segments = 1
         self.sim = self.settle = self.diag_file = None
+        # set when the loop proper starts (after the restore or the first rate evaluation);
+        # None if the run stopped before it, e.g. a neighbour overflow at t = 0
+        self.steps_at_start = self.loop_start = None
 
     # -- the loop -------------------------------------------------------------------------
     def run(self) -> dict:
@@ -236,7 +239,6 @@ class RunLoop:
             from sph.settling import SettlingMonitor
             self.settle = SettlingMonitor(self.stop["settle"], self.sim)
         self.progress = Progress(self.t_end, self.settle)
-        self.steps_at_start = None
         with _InterruptFlag() as interrupt:
             try:
                 self._start()
@@ -252,11 +254,9 @@ class RunLoop:
     def _start(self) -> None:
         """Restore the checkpoint or initialise; open the diagnostics; the first snapshot."""
         sim = self.sim
-        self.loop_start = _time.perf_counter()
         if self.resume:
             self._restore()
         else:
-            self.steps_at_start = sim.step_count
             sim.initialise()
             sim.check()
             self.conservation = ConservationLog(sim.conserved())
@@ -394,7 +394,7 @@ class RunLoop:
 
     def _finish(self) -> dict:
         sim = self.sim
-        loop_seconds = _time.perf_counter() - getattr(self, "loop_start", self.wall_start)
+        loop_seconds = _time.perf_counter() - (self.loop_start or self.wall_start)
         final_row = self._diagnostics_row() if self.conservation is not None else None
         if self.diag_file is not None:
             self.diag_file.close()
@@ -405,7 +405,8 @@ class RunLoop:
         elif not self.termination.startswith("unstable"):
             self._snapshot("final.h5")
         wall_segment = _time.perf_counter() - self.wall_start
-        steps_run = sim.step_count - (self.steps_at_start or sim.step_count)
+        steps_run = sim.step_count - (sim.step_count if self.steps_at_start is None
+                                      else self.steps_at_start)
         summary = build_summary(self.scene, sim, self.termination, final_row, timing={
             "wall_time_s": self.wall_before + wall_segment,
             "wall_time_this_segment_s": wall_segment, "segments": self.segments,

@@ -157,6 +157,12 @@ def test_summary_keys(run_scene_cached):
                 "energy_error", "momentum_error", "pair_interactions_per_s"):
         assert key in on_disk
     assert on_disk["time_step_limiters"]
+    # the rates count the steps this run made: the loop is part of the wall time, so
+    # particle-steps/s can only be at or above N * steps / wall time (it once read 0 for
+    # every fresh run: the step count at the start, 0, was taken for "unset")
+    assert on_disk["steps"] > 0
+    assert (on_disk["particle_steps_per_s"] * on_disk["wall_time_s"]
+            >= on_disk["n_particles"] * on_disk["steps"] * (1 - 1e-9))
 
 
 def test_cli_scenes_and_inspect(run_scene_cached):
