@@ -32,9 +32,9 @@ def test_before_contact_projectile_keeps_all_and_nothing_escapes():
     assert out["projectile_kinetic_energy_fraction"] == pytest.approx(1.0, rel=1e-12)
     assert out["escape_speed"] == pytest.approx(math.sqrt(2 * G * (M_t + m_p) / 1.2e4), rel=1e-15)
     # in the COM frame the resting target moves at v m_p / M_tot = 3000 x 8e14 / 4.008e17
-    # = 5.99 m/s, above v_esc = sqrt(2 G 4.008e17 / 1.2e4) = 2.11 m/s: all of it counts as fast
-    assert 3000.0 * m_p / (M_t + m_p) > out["escape_speed"]
-    assert out["target_mass_fraction_above_escape"] == 1.0
+    # = 5.99 m/s, below v_esc = sqrt(2 G 4.008e17 / 1.2e4) = 66.8 m/s: none of it escapes
+    assert out["escape_speed"] == pytest.approx(66.77, rel=1e-3)
+    assert out["target_mass_fraction_above_escape"] == 0.0
 
 
 def test_uniform_expansion_quantiles_and_cumulative_mass():
