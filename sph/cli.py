@@ -6,6 +6,8 @@
     sph scenes                                           list the built-in scenes
     sph inspect FILE.h5                                  what a snapshot holds
     sph plot FILE.h5 --field density -o fig.png          a cross-section picture
+    sph plot A.h5 B.h5 --field density --field damage --label A --label B -o fig.png
+                                                         panels: a column per file, a row per field
 """
 from __future__ import annotations
 
@@ -107,12 +109,22 @@ def _cmd_inspect(args) -> int:
 
 
 def _cmd_plot(args) -> int:
-    from sph.io.plotting import plot_cross_section, plot_ejecta_speeds
+    from sph.io.plotting import plot_cross_section, plot_cross_section_panels, plot_ejecta_speeds
+    fields = args.field or ["density"]
     try:
+        if args.label and len(args.label) != len(args.file):
+            raise InputFileError(f"{len(args.file)} files but {len(args.label)} --label values")
         if args.ejecta:
-            path = plot_ejecta_speeds(args.file, args.output)
+            if len(args.file) != 1:
+                raise InputFileError("--ejecta takes one summary.json or run directory")
+            path = plot_ejecta_speeds(args.file[0], args.output)
+        elif len(args.file) == 1 and len(fields) == 1 and args.half_width is None:
+            path = plot_cross_section(args.file[0], fields[0], args.output, slab=args.slab)
         else:
-            path = plot_cross_section(args.file, args.field, args.output, slab=args.slab)
+            path = plot_cross_section_panels(
+                args.file, args.label or [os.path.basename(f) for f in args.file], fields,
+                output=args.output or "cross_sections.png", limits=args.half_width,
+                slab=args.slab)
     except InputFileError as exc:
         return _fail("plot", exc)
     print(path)
@@ -139,8 +151,13 @@ def build_parser() -> argparse.ArgumentParser:
     inspect.add_argument("file")
     inspect.set_defaults(func=_cmd_inspect)
     plot = sub.add_parser("plot", help="cross-section plot of a snapshot field")
-    plot.add_argument("file")
-    plot.add_argument("--field", default="density")
+    plot.add_argument("file", nargs="+", help="snapshot(s); several make one column each")
+    plot.add_argument("--field", action="append", default=None,
+                      help="field to colour by (repeatable: one row per field; default density)")
+    plot.add_argument("--label", action="append", default=None,
+                      help="column title per file (repeatable, in the files' order)")
+    plot.add_argument("--half-width", type=float, default=None,
+                      help="panels span +- this (m) around the particles' median x, y")
     plot.add_argument("-o", "--output", default=None)
     plot.add_argument("--slab", type=float, default=None,
                       help="half-thickness of the slab around z = 0 (m; default 1.5 h)")

@@ -38,11 +38,11 @@ class NumericalInstability(RuntimeError):
 
 @njit(cache=True, parallel=True)
 def _first_bad(position, velocity, density, energy, smoothing_length, h_min, h_max,
-               energy_tolerance, material_id, energy_checked):
+               energy_tolerance, material_id):
     """Index and code of the first particle failing a check, or (-1, 0).
 
     codes: 1 non-finite position/velocity, 2 non-finite density/energy, 3 density <= 0,
-    4 internal energy < 0, 5 smoothing length out of bounds.
+    4 internal energy < -energy_tolerance[material], 5 smoothing length out of bounds.
     """
     n = position.shape[0]
     bad = np.full(n, 0, dtype=np.int64)
@@ -55,7 +55,7 @@ def _first_bad(position, velocity, density, energy, smoothing_length, h_min, h_m
             code = 2
         if code == 0 and density[i] <= 0.0:
             code = 3
-        if code == 0 and energy[i] < -energy_tolerance and energy_checked[material_id[i]]:
+        if code == 0 and energy[i] < -energy_tolerance[material_id[i]]:
             code = 4
         h = smoothing_length[i]
         if code == 0 and (not math.isfinite(h) or h <= h_min or h > h_max):
@@ -76,25 +76,52 @@ CHECK_NAMES = {
 }
 
 
+#: how far below zero u may dip before the run stops, as a fraction of the specific energy
+#: of the state, sum m (|u| + v^2/2) / sum m, per kind of EOS (:func:`energy_tolerances`)
+NEGATIVE_ENERGY_TOLERANCE_GAS = 1.0e-9
+NEGATIVE_ENERGY_TOLERANCE_CLAMPED = 1.0e-3
+
+
+def energy_tolerances(eos_codes) -> np.ndarray:
+    """Per-material fraction of the state's specific energy by which u may go negative.
+
+    * Ideal gas: ``P = (gamma - 1) rho u`` goes negative with u, so only round-off is
+      tolerated (1e-9; a cold elastic body can hold u = -1e-80).
+    * Tillotson: the EOS evaluates ``u < 0`` as ``u = 0`` (:mod:`sph.eos.tillotson`), so a
+      cold solid whose u is pushed below its starting u = 0 by the discretisation error of
+      the elastic and plastic work (``du = -P/rho div v + S:eps_dot/rho``, not exactly
+      reversible in SPH) still has the right pressure. Seen: an intact cohesive 1 km target
+      (1000 particles, Q_R = 683 J/kg) drifts to u = -6e-3 J/kg at t = 6 s and -1.1e-2 at
+      26 s, 2e-5 of the state's 683 J/kg. The run stops at 1e-3 of it, ten times the energy
+      error the runs report (1e-4), so a drift that would matter, or a blow-up, is caught.
+    * Murnaghan: the pressure ignores u, which only books the elastic work: unchecked.
+    """
+    from sph.materials import EOS_IDEAL_GAS, EOS_MURNAGHAN
+    codes = np.asarray(eos_codes)
+    out = np.full(codes.shape, NEGATIVE_ENERGY_TOLERANCE_CLAMPED)
+    out[codes == EOS_IDEAL_GAS] = NEGATIVE_ENERGY_TOLERANCE_GAS
+    out[codes == EOS_MURNAGHAN] = np.inf
+    return out
+
+
 def check_state(particles, material_names, step: int, time: float, h_min: float,
-                h_max: float, extra_arrays: dict | None = None, energy_checked=None) -> None:
+                h_max: float, extra_arrays: dict | None = None, energy_tolerance=None) -> None:
     """Raise :class:`NumericalInstability` on the first particle that fails a check.
 
-    ``energy_checked[m]`` says whether material m's internal energy must stay >= 0: true
-    for EOSs in which u sets the pressure (ideal gas, Tillotson); for the Murnaghan solid,
-    whose pressure ignores u, u only books the elastic work and may dip below zero by the
-    discretisation error of that work without harm.
+    ``energy_tolerance[m]``: how far below zero material m's u may go, as a fraction of the
+    state's specific energy ``sum m (|u| + v^2/2) / sum m`` (:func:`energy_tolerances`;
+    default round-off, 1e-9, for every material).
     """
-    if energy_checked is None:
-        energy_checked = np.ones(len(material_names), dtype=np.bool_)
-    # round-off may leave u = -1e-80 in a cold elastic body: negative means below
-    # -1e-9 of the specific energy scale (internal plus kinetic) of the whole state
+    if energy_tolerance is None:
+        energy_tolerance = np.full(len(material_names), NEGATIVE_ENERGY_TOLERANCE_GAS)
     u = particles.specific_internal_energy
     v2 = np.einsum("ij,ij->i", particles.velocity, particles.velocity)
-    scale = float(np.mean(np.abs(u)) + 0.5 * np.mean(v2)) if u.size else 0.0
+    m = particles.mass
+    scale = float(np.dot(m, np.abs(u) + 0.5 * v2) / m.sum()) if u.size else 0.0
     i, code = _first_bad(particles.position, particles.velocity, particles.density,
-                         u, particles.smoothing_length, h_min, h_max, 1e-9 * scale,
-                         particles.material_id, np.asarray(energy_checked, dtype=np.bool_))
+                         u, particles.smoothing_length, h_min, h_max,
+                         np.asarray(energy_tolerance, dtype=np.float64) * scale,
+                         particles.material_id)
     if i >= 0:
         check, quantity = CHECK_NAMES[int(code)]
         value = _value_of(particles, quantity, i)

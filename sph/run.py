@@ -442,6 +442,10 @@ def build_summary(scene: dict, sim, termination: str, final_row: dict | None,
         "sph_seconds": sim.sph_seconds,
         "process_seconds": dict(sim.process_seconds),
         "mean_neighbours": float(sim.pair_count.mean()) if sim.pair_count.size else 0.0,
+        # a cold solid's u may dip below 0 by the work-discretisation error
+        # (sph.diagnostics.energy_tolerances); the end state's minimum says by how much
+        "min_specific_internal_energy": (float(sim.particles.specific_internal_energy.min())
+                                         if sim.particles.n else 0.0),
         "neighbour_builds": int(sim.neighbours.builds),
         "neighbour_repairs": int(sim.neighbours.repairs),
         "expected_neighbours": sim.expected_neighbours,

@@ -26,9 +26,10 @@ from collections import Counter
 import numpy as np
 
 from sph.scheme import fluid
-from sph.diagnostics import ConservationLog, NumericalInstability, check_state, conserved_quantities
+from sph.diagnostics import (ConservationLog, NumericalInstability, check_state,
+                             conserved_quantities, energy_tolerances)
 from sph.eos import update_pressure
-from sph.materials import DENSITY_FLOOR_FRACTION, EOS_MURNAGHAN, RHO0
+from sph.materials import DENSITY_FLOOR_FRACTION, RHO0
 from sph.integrator import (DEFAULT_ACCELERATION_FACTOR, DEFAULT_COURANT, DEFAULT_ENERGY_FACTOR,
                             DT_COLLAPSE_FRACTION, HYDRO_LIMITERS, drift, hydro_time_step, kick)
 from sph.neighbours import (DEFAULT_MAX_NEIGHBOURS, DEFAULT_NEIGHBOUR_SKIN, NeighbourList,
@@ -312,7 +313,7 @@ class Simulation:
         check_state(self.particles, self.materials.names, self.step_count, self.time,
                     max(self.h_min, 0.0) * (1 - 1e-12), self.h_max * (1 + 1e-12),
                     {"acceleration": self.acceleration},
-                    energy_checked=self.materials.eos != EOS_MURNAGHAN)
+                    energy_tolerance=energy_tolerances(self.materials.eos))
 
     def conserved(self) -> dict:
         return conserved_quantities(self.particles, self.potential_energy())

@@ -228,3 +228,22 @@ def test_plot_cross_section(runs, tmp_path):
     from sph.errors import InputFileError
     with pytest.raises(InputFileError, match="unknown field"):
         plot_cross_section(os.path.join(out, "final.h5"), "colour", str(tmp_path / "x.png"))
+
+
+def test_plot_cross_section_panels_cli(runs, tmp_path):
+    """`sph plot A B --field density --field damage` draws a column per file and a row per
+    field (Jutzi 2015 Fig. 4 style); a --label count that does not match is refused."""
+    from sph.cli import main
+    final = os.path.join(runs["oblique_friction_gravity"][1], "final.h5")
+    out = tmp_path / "panels.png"
+    assert main(["plot", final, final, "--field", "density", "--field", "damage",
+                 "--label", "a", "--label", "b", "--half-width", "500", "-o", str(out)]) == 0
+    with open(out, "rb") as f:
+        assert f.read(8) == b"\x89PNG\r\n\x1a\n"
+    from matplotlib.image import imread
+    height, width = imread(str(out)).shape[:2]
+    assert abs(width / height - 8.0 / 7.0) < 0.02     # 2 columns x 4 in, 2 rows x 3.5 in
+    assert main(["plot", final, final, "--half-width", "500", "-o", str(out)]) == 0
+    height, width = imread(str(out)).shape[:2]
+    assert abs(width / height - 8.0 / 3.5) < 0.02     # one row: density only
+    assert main(["plot", final, final, "--label", "only one", "-o", str(out)]) == 2

@@ -58,6 +58,28 @@ def test_each_check_fires_on_a_crafted_state(sim, field, index, value, check):
     _assert_names_everything(info.value, check, i, sim)
 
 
+def test_negative_energy_tolerance_follows_the_eos(sim):
+    """u may dip below zero by 1e-3 of the state's specific energy where the EOS evaluates
+    u < 0 as 0 (Tillotson: the work-discretisation drift of a cold solid), by round-off (1e-9)
+    for an ideal gas whose pressure would turn negative, and without limit for Murnaghan
+    (u does not enter P)."""
+    from sph.diagnostics import NumericalInstability, energy_tolerances
+    from sph.materials import EOS_IDEAL_GAS, EOS_MURNAGHAN, EOS_TILLOTSON
+    assert list(energy_tolerances([EOS_IDEAL_GAS, EOS_TILLOTSON, EOS_MURNAGHAN])) == [
+        1.0e-9, 1.0e-3, np.inf]
+    assert set(sim.materials.eos.tolist()) == {EOS_TILLOTSON}
+    p = sim.particles
+    u = p.specific_internal_energy
+    v2 = np.einsum("ij,ij->i", p.velocity, p.velocity)
+    scale = float(np.dot(p.mass, np.abs(u) + 0.5 * v2) / p.mass.sum())
+    u[14] = -0.5e-3 * scale        # inside the Tillotson tolerance (factor 2 margin)
+    sim.check()
+    u[14] = -2.0e-3 * scale        # outside it
+    with pytest.raises(NumericalInstability, match="negative internal energy") as info:
+        sim.check()
+    _assert_names_everything(info.value, "negative internal energy", 14, sim)
+
+
 def test_non_finite_acceleration(sim):
     from sph.diagnostics import NumericalInstability
     sim.acceleration[21, 2] = np.nan

@@ -75,31 +75,47 @@ def plot_cross_section(file: str, field: str = "density", output: str | None = N
     folder = os.path.dirname(os.path.abspath(output))
     if not os.path.isdir(folder):
         raise InputFileError(f"output {output}: the folder {folder} does not exist")
-    label, unit, cmap, fixed = STYLES.get(field, (field, "", "viridis", None))
-    x = particles.position
-    h = particles.smoothing_length
     fig = Figure(figsize=(6.4, 5.4), dpi=120)
     FigureCanvasAgg(fig)
     ax = fig.add_subplot(1, 1, 1)
-    t = float(attrs.get("time", 0.0))
     if dim == 1:
+        label, unit = STYLES.get(field, (field, ""))[:2]
+        x = particles.position
         order = np.argsort(x[:, 0])
         ax.plot(x[order, 0], values[order], ".", ms=2)
         ax.set_xlabel("x [m]")
         ax.set_ylabel(f"{label} [{unit}]")
-        ax.set_title(f"t = {t:.4g} s")
+        ax.set_title(f"t = {float(attrs.get('time', 0.0)):.4g} s")
         fig.savefig(output)
         return output
+    _draw_section(fig, ax, particles, attrs, field, values, slab)
+    fig.savefig(output)
+    return output
+
+
+def _draw_section(fig, ax, particles, attrs, field, values, slab=None, title=None,
+                  half_width=None, center=(0.0, 0.0), value_range=None):
+    """Draw the slab |z| < slab (3D) or the whole plane (2D) on ``ax``, coloured by ``values``;
+    ``half_width`` (m): the panel spans ``center +- half_width`` in x and y (default: the data)."""
+    dim = int(attrs["dim"])
+    label, unit, cmap, fixed = STYLES.get(field, (field, "", "viridis", None))
+    x = particles.position
+    h = particles.smoothing_length
+    t = float(attrs.get("time", 0.0))
     if dim == 3:
         if slab is None:
             slab = 1.5 * float(np.median(h)) if h.size else 0.0
         keep = np.abs(x[:, 2]) < slab
     else:
         keep = np.ones(particles.n, dtype=bool)
-    xs, ys, vs = x[keep, 0], x[keep, 1], values[keep]
+    xs, ys, vs = x[keep, 0] - center[0], x[keep, 1] - center[1], values[keep]
     extent = max(np.ptp(xs) if xs.size else 0.0, np.ptp(ys) if ys.size else 0.0, 1e-300)
+    if half_width is not None:
+        extent = 2.0 * half_width
     scale, unit_len = (1e3, "km") if extent > 2e4 else (1.0, "m")
-    if fixed is not None:
+    if value_range is not None:
+        vmin, vmax = value_range
+    elif fixed is not None:
         vmin, vmax = fixed
     elif vs.size:
         vmin, vmax = np.percentile(vs, [1.0, 99.0])
@@ -108,7 +124,8 @@ def plot_cross_section(file: str, field: str = "density", output: str | None = N
     else:
         vmin, vmax = 0.0, 1.0
     # discs of ~one particle spacing: the marker area in points^2 from h in data units
-    width_in = fig.get_figwidth() * 0.75
+    bbox = ax.get_position()
+    width_in = fig.get_figwidth() * bbox.width
     spacing = np.median(h[keep]) / 1.2 if keep.any() else 1.0
     points_per_unit = 72.0 * width_in / max(extent, 1e-300)
     size = max((spacing * points_per_unit) ** 2, 0.5)
@@ -116,11 +133,57 @@ def plot_cross_section(file: str, field: str = "density", output: str | None = N
     art = ax.scatter(xs[order] / scale, ys[order] / scale, c=vs[order], s=size, cmap=cmap,
                      vmin=vmin, vmax=vmax, linewidths=0, rasterized=True)
     ax.set_aspect("equal")
+    if half_width is not None:
+        ax.set_xlim(-half_width / scale, half_width / scale)
+        ax.set_ylim(-half_width / scale, half_width / scale)
     ax.set_xlabel(f"x [{unit_len}]")
     ax.set_ylabel(f"y [{unit_len}]")
     where = f", |z| < {slab / scale:.3g} {unit_len}" if dim == 3 else ""
-    ax.set_title(f"{label}, t = {t:.4g} s ({int(keep.sum())} particles{where})", fontsize=9)
+    ax.set_title(title if title is not None else
+                 f"{label}, t = {t:.4g} s ({int(keep.sum())} particles{where})", fontsize=9)
     fig.colorbar(art, ax=ax, label=f"{label} [{unit}]")
+    return art
+
+
+def plot_cross_section_panels(files, labels, fields=("density", "damage"),
+                              output: str = "cross_sections.png", limits=None,
+                              slab=None) -> str:
+    """Jutzi (2015) Fig. 4 style: one column per snapshot (``files``, titled ``labels``), one
+    row per field, each panel the z = 0 slab as in :func:`plot_cross_section`; ``limits``
+    (m) = the half-width of every panel (default: the data's extent) around the particles'
+    median position in x and y (the largest remnant's place once the debris has spread;
+    the coordinates shown are relative to it)."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+
+    from sph.io.snapshot import read_snapshot
+
+    if len(files) != len(labels):
+        raise ValueError(f"{len(files)} files but {len(labels)} labels")
+    folder = os.path.dirname(os.path.abspath(output))
+    if not os.path.isdir(folder):
+        raise InputFileError(f"output {output}: the folder {folder} does not exist")
+    fig = Figure(figsize=(4.0 * len(files), 3.5 * len(fields)), dpi=110)
+    FigureCanvasAgg(fig)
+    axes = fig.subplots(len(fields), len(files), squeeze=False)
+    snapshots = [read_snapshot(file) for file in files]
+    for file, (_, attrs) in zip(files, snapshots):
+        if int(attrs["dim"]) == 1:
+            raise InputFileError(f"{file}: a 1D snapshot has no cross-section")
+    ranges = {}
+    for field in fields:    # one colour scale per row, so that the columns compare
+        fixed = STYLES.get(field, (field, "", "viridis", None))[3]
+        every = np.concatenate([field_values(p, field) for p, _ in snapshots])
+        ranges[field] = fixed if fixed is not None else tuple(np.percentile(every, [1.0, 99.0]))
+    for col, ((particles, attrs), label) in enumerate(zip(snapshots, labels)):
+        t = float(attrs.get("time", 0.0))
+        center = tuple(np.median(particles.position[:, :2], axis=0))
+        for row, field in enumerate(fields):
+            _draw_section(fig, axes[row, col], particles, attrs, field,
+                          field_values(particles, field), slab=slab,
+                          title=f"{label}\n{STYLES.get(field, (field,))[0]}, t = {t:.0f} s",
+                          half_width=limits, center=center, value_range=ranges[field])
+    fig.tight_layout()
     fig.savefig(output)
     return output
 
