@@ -80,6 +80,10 @@ def refusal(scene: dict) -> str | None:
             return (f"scene key time.individual_steps: individual time steps support the "
                     f"fluid scheme with gravity and walls only; {key}.enabled is true "
                     f"(set time.individual_steps: false, or switch {key} off)")
+    if scene.get("gravity", {}).get("substeps", 1) > 1:
+        return ("scene key gravity.substeps: gravity cycles run with global time steps only; "
+                "with time.individual_steps: true each particle's gravity follows its own "
+                "level (set gravity.substeps: 1)")
     return None
 
 

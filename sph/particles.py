@@ -92,6 +92,18 @@ class Particles:
             return fields[name]
         raise AttributeError(name)
 
+    def __setattr__(self, name, value):
+        # `p.velocity += dv` ends in `p.velocity = ...`: route it to the field, since an
+        # instance attribute would shadow the field and go stale at the next re-sort
+        fields = self.__dict__.get("fields")
+        if fields is not None and name in fields:
+            if np.shape(value) != fields[name].shape:
+                raise ValueError(f"particle field {name!r}: shape {np.shape(value)} does not "
+                                 f"match {fields[name].shape}")
+            fields[name] = np.asarray(value, dtype=fields[name].dtype)
+        else:
+            object.__setattr__(self, name, value)
+
     @property
     def n(self) -> int:
         return self.fields["mass"].shape[0]

@@ -72,7 +72,8 @@ def build_processes(scene: dict, particles, materials):
         from sph.gravity.process import SelfGravity
         processes.append(SelfGravity(gravity["G"], gravity["theta"],
                                      rebuild_displacement=gravity["rebuild_displacement"],
-                                     rebuild_interval=gravity["rebuild_interval"]))
+                                     rebuild_interval=gravity["rebuild_interval"],
+                                     substeps=gravity["substeps"]))
     if gravity.get("external"):
         from sph.boundaries import ExternalGravity
         processes.append(ExternalGravity(gravity["external"]))
@@ -311,6 +312,7 @@ class RunLoop:
         target = min(self.t_end, next_output)
         clipped = sim.time + sim.dt > target
         self.last_good = (sim.particles.copy(), sim.time, sim.step_count)
+        sim.landing_time = target     # gravity cycles (gravity.substeps) end on it
         sim.step(max(target - sim.time, 0.0) if clipped else None)
         sim.check()
         if sim.step_count % out["diagnostics_interval_steps"] == 0:
@@ -395,6 +397,8 @@ class RunLoop:
     def _finish(self) -> dict:
         sim = self.sim
         loop_seconds = _time.perf_counter() - (self.loop_start or self.wall_start)
+        if self.termination != "interrupted" and not self.termination.startswith("unstable"):
+            sim.close_cycles()     # an interrupted run keeps its open cycle for --resume
         final_row = self._diagnostics_row() if self.conservation is not None else None
         if self.diag_file is not None:
             self.diag_file.close()

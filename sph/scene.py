@@ -22,6 +22,7 @@ from sph.yaml_loader import load_yaml
 from sph.constants import GRAVITATIONAL_CONSTANT
 from sph.errors import SceneError
 from sph.integrator import DEFAULT_ACCELERATION_FACTOR, DEFAULT_COURANT, DEFAULT_ENERGY_FACTOR
+from sph.gravity.process import DEFAULT_GRAVITY_SUBSTEPS
 from sph.gravity.tree import DEFAULT_REBUILD_DISPLACEMENT, DEFAULT_REBUILD_INTERVAL
 from sph.neighbours import DEFAULT_MAX_NEIGHBOURS, DEFAULT_NEIGHBOUR_SKIN
 from sph.materials import MODEL_TABLES, PARAMETER_NAMES, MaterialTable
@@ -42,7 +43,8 @@ DEFAULTS = {
     "porosity": {"enabled": False, "distention_factor": 0.01},
     "gravity": {"self_gravity": False, "G": GRAVITATIONAL_CONSTANT, "theta": 0.5,
                 "rebuild_displacement": DEFAULT_REBUILD_DISPLACEMENT,
-                "rebuild_interval": DEFAULT_REBUILD_INTERVAL},
+                "rebuild_interval": DEFAULT_REBUILD_INTERVAL,
+                "substeps": DEFAULT_GRAVITY_SUBSTEPS},
     "walls": [],
     # courant 0.6 (was 0.3): with the signal speed c_i + c_j - 3 w_ij (two sound speeds at
     # rest, the longitudinal one for solids) this is dt = 0.3 h / c_l at rest. The linearised

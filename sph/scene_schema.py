@@ -77,6 +77,8 @@ SCENE_SCHEMA = {
                 "theta": POSITIVE,
                 "rebuild_displacement": NON_NEGATIVE,
                 "rebuild_interval": {"type": "integer", "minimum": 0},
+                # SPH steps per gravity evaluation (impulse multiple time stepping)
+                "substeps": {"type": "integer", "minimum": 1},
                 "external": VECTOR,
             },
         },

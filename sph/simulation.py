@@ -288,6 +288,11 @@ class Simulation:
         if self.stepper is not None:
             self.stepper.step(dt)     # one cycle of individual steps
             return
+        # gravity cycles (sph.gravity.process, gravity.substeps > 1): the opening half-kick,
+        # and the step shortened to end the cycle on time
+        cycled = [proc for proc in self.processes if hasattr(proc, "begin_step")]
+        for proc in cycled:
+            dt = proc.begin_step(self, dt)
         half = 0.5 * dt
         p = self.particles
         kick(self._velocity_half, p.velocity, self.acceleration, half)
@@ -303,10 +308,19 @@ class Simulation:
         kick(p.velocity, self._velocity_half, self.acceleration, half)
         for name, rate in self._evolved:
             kick(self.state(name), self._half[name], self.arrays[rate], half)
+        for proc in cycled:
+            proc.end_step(self, dt)
         self.constrain()
         self.step_count += 1
         self.limiter_counts[self.limiter] += 1
         self.choose_time_step()
+
+    def close_cycles(self) -> None:
+        """Close any open gravity cycle (a run that stops inside one; see
+        sph.gravity.process), so that the final state carries its gravity impulse."""
+        for proc in self.processes:
+            if hasattr(proc, "close_cycle"):
+                proc.close_cycle(self)
 
     def check(self) -> None:
         # h is clipped to [h_min, h_max]: a value outside (beyond round-off) means trouble

@@ -38,15 +38,19 @@ def _scene_run(out, sets):
     return run_scene(scene, out)
 
 
-@pytest.mark.parametrize("target_type, skin", [("friction", 0.0),
-                                               ("friction_crushing_cohesion", 0.0),
-                                               ("friction", 0.15)])
-def test_resume_is_bitwise(tmp_path, target_type, skin):
+@pytest.mark.parametrize("target_type, skin, substeps", [("friction", 0.0, 1),
+                                                         ("friction_crushing_cohesion", 0.0, 1),
+                                                         ("friction", 0.15, 1),
+                                                         ("friction", 0.0, 4)])
+def test_resume_is_bitwise(tmp_path, target_type, skin, substeps):
     # skin > 0: the neighbour lists are reused over steps; the checkpoint stores the input of
     # their last build and of the repairs since, so the resumed run sums the same neighbours
-    # in the same order
+    # in the same order. substeps 4: gravity cycles of 4 steps (sph.gravity.process); the
+    # checkpoint at step 30 lies inside the cycle of steps 29-32, so the open cycle (its
+    # opening kick, elapsed time, steps left, the held field) must be restored exactly
     from sph.cli import main
-    sets = SETS + [f"impact.target_type={target_type}", f"smoothing.neighbour_skin={skin}"]
+    sets = SETS + [f"impact.target_type={target_type}", f"smoothing.neighbour_skin={skin}",
+                   f"gravity.substeps={substeps}"]
     full = str(tmp_path / "full")
     killed = str(tmp_path / "killed")
     a = _scene_run(full, sets + [f"stop.max_steps={N_STEPS}"])

@@ -33,6 +33,33 @@ evaluations (0 = no limit); in between the node moments are refitted to the curr
 positions. The topology and the counters are part of the checkpoint (``checkpoint_state``),
 and follow the spatial re-sort of the particles (``permute``), so a resumed run makes the
 same rebuild decisions and gets the same forces bit for bit.
+
+Gravity cycles (``gravity.substeps`` k > 1). The gravitational acceleration changes on the
+time a particle needs to cross a distance over which the field varies (the body's size, or
+the distance to a clump), far longer than the SPH step, which is set by sound crossing one
+smoothing length. So the field is evaluated once per *cycle* of k SPH steps and applied as
+two impulses, the impulse (multiple-time-step, r-RESPA) splitting of Tuckerman, Berne &
+Martyna (1992, J. Chem. Phys. 97, 1990), used for N-body codes by Quinn et al. (1997,
+astro-ph/9710043)::
+
+    v += (Delta_open / 2) a_grav(x_start)          opening kick, Delta_open = k dt
+    k SPH kick-drift-kick steps (tau in all)       with the SPH accelerations only
+    v += (tau - Delta_open / 2) a_grav(x_end)      closing kick, the field at the new positions
+
+The SPH steps keep their own adaptive sizes, so tau differs from Delta_open by the change of
+dt within the cycle; the impulses still sum to tau times the mean field, and differ from the
+symmetric trapezoid (tau/2)(a_start + a_end) by (Delta_open - tau)(a_start - a_end)/2, a
+product of two small changes. A cycle also closes on the step that lands on the run loop's
+next output or t_end (``sim.landing_time``), so every snapshot and the end of a run are at a
+cycle's end. Momentum is conserved to the tree force error; the energy error and the
+results against k are measured in benchmarks/impact/README.md. Between the kicks
+``sim.acceleration`` holds the SPH accelerations only; the step limiter adds gravity's own
+acceleration limiter, dt <= C_a sqrt(h / |a_grav|) / k, so the cycle obeys the acceleration
+limit. The potential energy is that of the last evaluation, so a diagnostics row written
+inside a cycle is off by the work of the pending kick (O(Delta a v)); at the cycle ends it
+is exact to the integrator. A run that stops inside a cycle (settled, max_steps, wall time)
+closes it first (the field at the current positions and the closing kick); an interrupted
+run does not: its checkpoint holds the open cycle and resumes bit for bit.
 """
 from __future__ import annotations
 
@@ -44,9 +71,14 @@ from sph.gravity.tree import (DEFAULT_REBUILD_DISPLACEMENT, DEFAULT_REBUILD_INTE
                               DEFAULT_THETA, GRAVITATIONAL_CONSTANT, GravitySolver)
 
 
+#: SPH steps per gravity evaluation (scene key gravity.substeps); 1 = every step, no cycles
+DEFAULT_GRAVITY_SUBSTEPS = 1
+
+
 class SelfGravity:
     """The self-gravity process (hooks: setup, add_rates, potential_energy, permute,
-    checkpoint, summary).
+    checkpoint, summary; with ``substeps`` > 1 also begin_step, end_step, close_cycle and
+    time_step, the gravity cycles above).
 
     ``rebuild_displacement`` / ``rebuild_interval``: the tree-reuse rule (see
     :class:`sph.gravity.tree.GravitySolver`; a scene's ``gravity.rebuild_*`` keys, passed by
@@ -55,7 +87,8 @@ class SelfGravity:
 
     def __init__(self, G: float = GRAVITATIONAL_CONSTANT, theta: float = DEFAULT_THETA,
                  rebuild_displacement: float = DEFAULT_REBUILD_DISPLACEMENT,
-                 rebuild_interval: int = DEFAULT_REBUILD_INTERVAL):
+                 rebuild_interval: int = DEFAULT_REBUILD_INTERVAL,
+                 substeps: int = DEFAULT_GRAVITY_SUBSTEPS):
         if not G > 0.0:
             raise ValueError(f"self-gravity: G must be > 0 m^3 kg^-1 s^-2, got {G!r}")
         if not (0.0 < theta <= 1.0):
@@ -65,8 +98,19 @@ class SelfGravity:
         self.theta = float(theta)
         self.rebuild_displacement = rebuild_displacement
         self.rebuild_interval = rebuild_interval
+        if int(substeps) != substeps or substeps < 1:
+            raise ValueError(f"self-gravity: scene key gravity.substeps: value {substeps!r} "
+                             f"must be an integer >= 1")
+        self.substeps = int(substeps)
         self.solver = None
         self.seconds = 0.0
+        # the open gravity cycle (substeps > 1): its length Delta, the model time left in it,
+        # and whether the step under way ends it (its rate evaluation then renews the field)
+        self.cycle_length = 0.0      # Delta_open, the cycle length its opening kick used
+        self.cycle_elapsed = 0.0     # model time of the cycle's steps so far
+        self.steps_left = 0          # SPH steps until the cycle closes (0: no open cycle)
+        self.due = True
+        self.cycles = 0
 
     def _solver(self, sim) -> GravitySolver:
         if self.solver is None:
@@ -106,6 +150,12 @@ class SelfGravity:
         self.seconds += _time.perf_counter() - start
 
     def add_rates(self, sim) -> None:
+        if self.substeps > 1:
+            # gravity cycles: the field is renewed by the step that ends a cycle (and at
+            # t = 0) and enters the velocities as impulses (end_step), not as a rate
+            if self.due:
+                self.compute(sim)
+            return
         # individual time steps (sph.individual_steps) set sim.active to the particles whose
         # rates are being renewed: only their rows are evaluated (sources are all particles);
         # the others keep the field of their own last evaluation, as they keep their rates
@@ -113,6 +163,66 @@ class SelfGravity:
         subset = active is not None and active.size < sim.particles.n
         self.compute(sim, targets=active if subset else None)
         sim.acceleration += sim.arrays["gravity_acceleration"]
+
+    # -- gravity cycles (substeps > 1) -----------------------------------------------------
+    def _kick(self, sim, impulse_time: float) -> None:
+        # in place: `particles.velocity += ...` would rebind an attribute that shadows the
+        # particle field and miss the next spatial re-sort
+        velocity = sim.particles.velocity
+        velocity += impulse_time * sim.arrays["gravity_acceleration"]
+
+    def begin_step(self, sim, dt: float) -> float:
+        """Open a cycle if none is open (the opening half-kick, Delta_open / 2 with
+        Delta_open = k dt); mark the step that ends it. The step size is not changed."""
+        if self.substeps == 1:
+            return dt
+        if self.steps_left == 0:
+            landing = getattr(sim, "landing_time", np.inf)
+            self.cycle_length = min(self.substeps * dt, max(landing - sim.time, dt))
+            self.cycle_elapsed = 0.0
+            self.steps_left = self.substeps
+            self._kick(sim, 0.5 * self.cycle_length)
+        landing = getattr(sim, "landing_time", np.inf)
+        self.due = self.steps_left == 1 or sim.time + dt >= landing * (1.0 - 1e-12)
+        return dt
+
+    def end_step(self, sim, dt: float) -> None:
+        """After the step's rate evaluation: count the step; if it ended the cycle, the
+        closing kick with the field at the new positions."""
+        if self.substeps == 1:
+            return
+        self.cycle_elapsed += dt
+        self.steps_left -= 1
+        if self.due:
+            self._close(sim)
+
+    def _close(self, sim) -> None:
+        # (tau - Delta_open / 2) a_grav(x_now): the impulses sum to tau times the mean field
+        # (the trapezoid rule when tau = Delta_open, the usual case)
+        self._kick(sim, self.cycle_elapsed - 0.5 * self.cycle_length)
+        self.steps_left = 0
+        self.cycles += 1
+
+    def close_cycle(self, sim) -> None:
+        """End an open cycle early (a run that stops inside it): the field at the current
+        positions and the closing impulse, so the final state carries ~tau a_grav."""
+        if self.substeps == 1 or self.steps_left == 0:
+            return
+        self.compute(sim)
+        self._close(sim)
+        self.due = True
+
+    def time_step(self, sim):
+        """Gravity's acceleration limit on the cycle, dt <= C_a sqrt(h / |a_grav|) / k
+        (with k = 1 the acceleration limiter already sees gravity: no limit here)."""
+        if self.substeps == 1 or sim.accel_factor <= 0.0:
+            return np.inf, "gravity", -1
+        a = np.sqrt(np.einsum("ij,ij->i", sim.arrays["gravity_acceleration"],
+                              sim.arrays["gravity_acceleration"]))
+        with np.errstate(divide="ignore"):
+            dt = sim.accel_factor * np.sqrt(sim.particles.smoothing_length / a) / self.substeps
+        i = int(np.argmin(dt))
+        return float(dt[i]), "gravity", i
 
     def potential_energy(self, sim) -> float:
         return 0.5 * float(np.dot(sim.particles.mass, sim.arrays["gravity_potential"]))
@@ -125,13 +235,19 @@ class SelfGravity:
     def checkpoint_state(self, sim) -> dict:
         # the arrays are registered with the simulation and saved with it; the reused tree
         # and the counters here, so that a resumed run rebuilds at the same steps
-        state = {"seconds": np.array([self.seconds])}
+        state = {"seconds": np.array([self.seconds]),
+                 "cycle": np.array([self.cycle_length, self.cycle_elapsed, float(self.due),
+                                    float(self.cycles), float(self.steps_left)])}
         if self.solver is not None:
             state.update({f"solver_{k}": v for k, v in self.solver.state().items()})
         return state
 
     def restore_state(self, sim, state: dict) -> None:
         self.seconds = float(state.get("seconds", [0.0])[0])
+        if "cycle" in state:
+            length, elapsed, due, cycles, steps_left = (float(x) for x in state["cycle"])
+            self.cycle_length, self.cycle_elapsed = length, elapsed
+            self.due, self.cycles, self.steps_left = bool(due), int(cycles), int(steps_left)
         solver_state = {k[7:]: v for k, v in state.items() if k.startswith("solver_")}
         if solver_state:
             self._solver(sim).restore(solver_state)
@@ -148,6 +264,8 @@ class SelfGravity:
             "tree_builds": solver.builds if solver is not None else 0,
             "rebuild_displacement": self.rebuild_displacement,
             "rebuild_interval": self.rebuild_interval,
+            "substeps": self.substeps,
+            "cycles": self.cycles,
         }}
 
 
