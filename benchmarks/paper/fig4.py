@@ -14,7 +14,11 @@ t_contact + 40 R_t / c). Reported: the energy-balance M_lr/M_tot of the handoff 
 state) and the N-body M_lr/M_tot of reaccumulate, next to the paper's values at 800 s.
 
     NUMBA_NUM_THREADS=1 python benchmarks/paper/fig4.py [--n 10000] [--types ...]
-        [--work benchmarks/paper/run/fig4] [-o benchmarks/paper/fig4.json]
+        [--set gravity.substeps=4 ...] [--work benchmarks/paper/run/fig4]
+        [-o benchmarks/paper/fig4.json]
+
+Rows are keyed by (type, n_target, the extra --set values): a run with other settings adds a
+row instead of replacing one.
 """
 from __future__ import annotations
 
@@ -51,7 +55,7 @@ def sh(cmd, log):
     return time.perf_counter() - start
 
 
-def one(target_type, n, work):
+def one(target_type, n, work, extra=()):
     d = Path(work) / target_type
     shutil.rmtree(d, ignore_errors=True)
     d.mkdir(parents=True)
@@ -61,6 +65,8 @@ def one(target_type, n, work):
     cmd = ["sph", "run", "impact", "-o", str(d / "sph")]
     for k, v in sets.items():
         cmd += ["--set", f"{k}={v}"]
+    for assignment in extra:
+        cmd += ["--set", assignment]
     wall_sph = sh(cmd, d / "sph.log")
     wall_ho = sh(["handoff", str(d / "sph" / "final.h5"), "-o", str(d / "handoff")], d / "handoff.log")
     wall_re = sh(["reaccumulate", str(d / "handoff"), "-o", str(d / "reacc"), "--no-progress"],
@@ -68,7 +74,12 @@ def one(target_type, n, work):
     s = json.load(open(d / "sph" / "summary.json"))
     h = json.load(open(d / "handoff" / "handoff.json"))
     r = json.load(open(d / "reacc" / "remnant.json"))
-    return {"target_type": target_type, "n_target": n, "n_particles": s["n_particles"],
+    grav = s.get("self_gravity", {})
+    from sph.yaml_loader import load_yaml
+    scene = load_yaml(open(d / "sph" / "scene.yaml").read())
+    return {"target_type": target_type, "n_target": n, "extra_sets": list(extra),
+            "courant": scene["time"]["courant"], "gravity_substeps": grav.get("substeps", 1),
+            "gravity_seconds": grav.get("seconds"), "n_particles": s["n_particles"],
             "n_projectile": s["impact"].get("n_projectile"),
             "commands": {"sph": " ".join(cmd)},
             "Q_R": s["Q_R"], "R_C1": s["R_C1"], "sph_steps": s["steps"], "sph_t_end_s": s["t_end"],
@@ -89,14 +100,17 @@ def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--n", type=int, default=10000)
     ap.add_argument("--types", nargs="+", default=list(PAPER))
+    ap.add_argument("--set", action="append", default=[], dest="sets", metavar="KEY=VALUE",
+                    help="extra scene override for the sph stage (repeatable)")
     ap.add_argument("--work", default="benchmarks/paper/run/fig4")
     ap.add_argument("-o", "--output", default="benchmarks/paper/fig4.json")
     args = ap.parse_args(argv)
     out = Path(args.output)
     rows = json.load(open(out))["rows"] if out.exists() else []
     for t in args.types:
-        row = one(t, args.n, args.work)
-        rows = [x for x in rows if not (x["target_type"] == t and x["n_target"] == args.n)] + [row]
+        row = one(t, args.n, args.work, args.sets)
+        rows = [x for x in rows if not (x["target_type"] == t and x["n_target"] == args.n
+                                        and x.get("extra_sets", []) == args.sets)] + [row]
         print(json.dumps({k: row[k] for k in ("target_type", "n_particles", "sph_t_end_s",
                                               "sph_wall_time_s", "M_lr_over_M_tot_energy_balance",
                                               "M_lr_over_M_tot_nbody")}), flush=True)
