@@ -38,7 +38,7 @@ class ExternalGravity:
 
     def potential_energy(self, sim):
         p = sim.particles
-        return float(-np.sum(p.mass * (p.position @ self.g)))
+        return float(-np.sum(p.mass * (p.position * self.g).sum(axis=1)))
 
     def time_step(self, sim):
         return np.inf, "external_gravity", -1

@@ -117,7 +117,7 @@ def check_state(particles, material_names, step: int, time: float, h_min: float,
     u = particles.specific_internal_energy
     v2 = np.einsum("ij,ij->i", particles.velocity, particles.velocity)
     m = particles.mass
-    scale = float(np.dot(m, np.abs(u) + 0.5 * v2) / m.sum()) if u.size else 0.0
+    scale = float(np.sum(m * (np.abs(u) + 0.5 * v2)) / m.sum()) if u.size else 0.0
     i, code = _first_bad(particles.position, particles.velocity, particles.density,
                          u, particles.smoothing_length, h_min, h_max,
                          np.asarray(energy_tolerance, dtype=np.float64) * scale,

@@ -67,7 +67,11 @@ def test_with_tree_gravity_momentum_to_the_force_error(runs):
     assert s["momentum_error"] < 1e-6
     assert s["angular_momentum_error"] < 1e-2
     assert abs(s["energy_error"]) < 1e-3
-    assert s["self_gravity"]["evaluations"] == s["steps"] + 1
+    # gravity cycles of k = 4 steps (the impact default): one evaluation per cycle, the
+    # last cycle closed at the stop, plus the one at t = 0
+    k = s["self_gravity"]["substeps"]
+    assert k == 4
+    assert s["self_gravity"]["evaluations"] == math.ceil(s["steps"] / k) + 1
     assert "SelfGravity" in s["processes"]
 
 

@@ -12,7 +12,11 @@ OpenSPH's numbers are those of issue 13 (commit f3033faf, -O3 -march=native, sam
 400 steps reach t = 21.0 s with 10,755 particles); they were measured on the issue filer's
 idle 2-core machine, not in this run, so the model-time ratios are indicative only.
 
-    python benchmarks/impact/bench_threads.py [--threads 1 2] [-o benchmarks/impact/threads.json]
+    python benchmarks/impact/bench_threads.py [--threads 1 2] [--substeps 1 4]
+                                              [-o benchmarks/impact/threads.json]
+
+``--substeps``: the self-gravity runs once per value of gravity.substeps (gravity cycles,
+sph.gravity.process); 1 is gravity every step.
 """
 from __future__ import annotations
 
@@ -44,10 +48,11 @@ def _cpu_model() -> str:
     return platform.processor()
 
 
-def impact(threads: int, gravity: bool, work: Path) -> dict:
-    out = work / f"impact_t{threads}_g{int(gravity)}"
+def impact(threads: int, gravity: bool, work: Path, substeps: int = 1) -> dict:
+    out = work / f"impact_t{threads}_g{int(gravity)}_k{substeps}"
     cmd = [sys.executable, "-m", "sph.cli", "run", "impact", "-o", str(out), "--overwrite"]
-    for s in SETS + [f"gravity.self_gravity={'true' if gravity else 'false'}"]:
+    for s in SETS + [f"gravity.self_gravity={'true' if gravity else 'false'}",
+                     f"gravity.substeps={substeps}"]:
         cmd += ["--set", s]
     env = dict(os.environ, NUMBA_NUM_THREADS=str(threads))
     subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL, env=env, cwd=ROOT)
@@ -55,7 +60,8 @@ def impact(threads: int, gravity: bool, work: Path) -> dict:
     wall = s["wall_time_s"]
     osph_rate = OPENSPH[(threads, gravity)]
     osph_wall = OPENSPH["n"] * OPENSPH["steps"] / osph_rate
-    row = {"threads": threads, "self_gravity": gravity, "n_particles": s["n_particles"],
+    row = {"threads": threads, "self_gravity": gravity, "gravity_substeps": substeps,
+           "n_particles": s["n_particles"],
            "steps": s["steps"], "t_reached": s["t_end"], "wall_time_s": wall,
            "sph_seconds": s.get("sph_seconds"), "process_seconds": s.get("process_seconds"),
            "particle_steps_per_s": s["particle_steps_per_s"],
@@ -63,7 +69,8 @@ def impact(threads: int, gravity: bool, work: Path) -> dict:
            "mean_neighbours": s["mean_neighbours"],
            "model_time_per_wall_s": s["t_end"] / wall,
            "openSPH_model_time_per_wall_s": OPENSPH["t_reached"] / osph_wall,
-           "energy_error": s["energy_error"], "time_step_limiters": s["time_step_limiters"]}
+           "energy_error": s["energy_error"], "momentum_error": s["momentum_error"],
+           "time_step_limiters": s["time_step_limiters"]}
     row["model_time_ratio_vs_openSPH"] = row["model_time_per_wall_s"] / row["openSPH_model_time_per_wall_s"]
     return row
 
@@ -91,22 +98,25 @@ def lattice(threads: list[int], repeats: int = 2) -> list[dict]:
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--threads", type=int, nargs="+", default=[1, 2])
+    ap.add_argument("--substeps", type=int, nargs="+", default=[1, 4])
     ap.add_argument("-o", "--output", default=str(ROOT / "benchmarks/impact/threads.json"))
     args = ap.parse_args(argv)
     rows = []
     with tempfile.TemporaryDirectory() as d:
-        for gravity in (False, True):
+        configs = [(False, 1)] + [(True, k) for k in args.substeps]
+        for gravity, k in configs:
             for t in args.threads:
-                rows.append(impact(t, gravity, Path(d)))
-                print(json.dumps({k: rows[-1][k] for k in ("threads", "self_gravity", "wall_time_s",
-                                                           "t_reached", "particle_steps_per_s",
-                                                           "model_time_ratio_vs_openSPH")}), flush=True)
+                rows.append(impact(t, gravity, Path(d), k))
+                print(json.dumps({k: rows[-1][k] for k in (
+                    "threads", "self_gravity", "gravity_substeps", "wall_time_s", "t_reached",
+                    "particle_steps_per_s", "model_time_ratio_vs_openSPH")}), flush=True)
     speedup = {}
-    for gravity in (False, True):
-        by_t = {r["threads"]: r for r in rows if r["self_gravity"] == gravity}
+    for gravity, k in configs:
+        by_t = {r["threads"]: r for r in rows
+                if r["self_gravity"] == gravity and r["gravity_substeps"] == k}
         if 1 in by_t and 2 in by_t:
-            speedup["self_gravity" if gravity else "no_gravity"] = (
-                by_t[1]["wall_time_s"] / by_t[2]["wall_time_s"])
+            name = f"self_gravity_substeps_{k}" if gravity else "no_gravity"
+            speedup[name] = by_t[1]["wall_time_s"] / by_t[2]["wall_time_s"]
     result = {"benchmark": "issue-13 impact, 400 steps, 1 and 2 threads, beside the solid lattice",
               "units": "SI", "machine": {"lscpu_model_name": _cpu_model(), "nproc": os.cpu_count(),
                                          "platform": platform.platform()},

@@ -225,7 +225,7 @@ class SelfGravity:
         return float(dt[i]), "gravity", i
 
     def potential_energy(self, sim) -> float:
-        return 0.5 * float(np.dot(sim.particles.mass, sim.arrays["gravity_potential"]))
+        return 0.5 * float(np.sum(sim.particles.mass * sim.arrays["gravity_potential"]))
 
     def permute(self, sim, order) -> None:
         # the registered arrays are permuted by the simulation; the tree follows its particles

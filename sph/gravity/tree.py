@@ -834,7 +834,7 @@ def direct_gravity_at(target_index, position, mass, smoothing_length, G):
 
 def potential_energy(mass, potential):
     """Total gravitational potential energy ``1/2 sum m_i Phi_i`` in J."""
-    return 0.5 * float(np.dot(mass, potential))
+    return 0.5 * float(np.sum(mass * potential))
 
 
 class GravitySolver:

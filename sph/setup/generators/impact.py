@@ -53,7 +53,9 @@ loaded they are copied into ``initial_conditions.parameters`` and validated ther
 
 Keys the scene does not set are filled from the type (``configure_scene``, before the
 defaults): materials ``target``/``projectile``, ``strength/damage/porosity.enabled``,
-``gravity.self_gravity: true``, ``density: continuity``, and the stop rule: the settling
+``gravity.self_gravity: true``, ``gravity.substeps: 4`` (gravity cycles of 4 SPH steps,
+:data:`IMPACT_GRAVITY_SUBSTEPS`; 1 with individual time steps), ``density: continuity``,
+and the stop rule: the settling
 criterion (:mod:`sph.settling`) with ``t_min = t_contact + 2 R_t / c`` plus a hard maximum
 ``stop.t_end = t_contact + t_end_crossing_times R_t / c`` (default 40 crossing times,
 ~1500 s for R_t = 100 km: Jutzi 2015 shows t = 800 s), ``c`` the target's bulk elastic wave
@@ -85,6 +87,13 @@ TARGET_TYPES = {
     "basalt_intact": {"library": "basalt", "strength": True, "damage": True,
                       "porosity": False, "initial_damage": 0.0},
 }
+
+#: SPH steps per tree evaluation in impacts (gravity cycles, sph.gravity.process). Measured
+#: against every-step gravity (benchmarks/impact/README.md): the Fig. 4 collision at 1e4
+#: target particles to settling moves M_lr/M_tot by +0.001 / -0.006 (hydro, energy balance /
+#: N-body) and 0.000 / -0.0002 (friction), energy and momentum errors unchanged, for 1.6x
+#: less wall time; the issue-13 basalt impact runs 1.8x faster to the same energy error.
+IMPACT_GRAVITY_SUBSTEPS = 4
 
 #: R_p / R_t when neither projectile_radius nor Q_R is given (Jutzi 2015 Fig. 4: 27 / 100 km)
 DEFAULT_RADIUS_RATIO = 0.27
@@ -228,6 +237,8 @@ def configure_scene(scene: dict) -> None:
     gravity = scene.get("gravity") or {}
     scene["gravity"] = gravity
     gravity.setdefault("self_gravity", True)
+    if not (scene.get("time") or {}).get("individual_steps"):
+        gravity.setdefault("substeps", IMPACT_GRAVITY_SUBSTEPS)
     scene.setdefault("density", "continuity")
     # time scales from the target material
     t_rec, p_rec = _record(scene, "target"), _record(scene, "projectile")
