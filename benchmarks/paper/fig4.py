@@ -55,45 +55,68 @@ def sh(cmd, log):
     return time.perf_counter() - start
 
 
-def one(target_type, n, work, extra=()):
-    d = Path(work) / target_type
-    shutil.rmtree(d, ignore_errors=True)
-    d.mkdir(parents=True)
+def sph_command(target_type, n, d, extra=()):
     sets = {"impact.target_radius": "100000", "impact.projectile_radius": "27000",
             "impact.speed": "3000", "impact.angle_deg": "45",
             "impact.target_type": target_type, "impact.n_target": str(n)}
-    cmd = ["sph", "run", "impact", "-o", str(d / "sph")]
+    cmd = ["sph", "run", "impact", "-o", str(Path(d) / "sph")]
     for k, v in sets.items():
         cmd += ["--set", f"{k}={v}"]
     for assignment in extra:
         cmd += ["--set", assignment]
+    return cmd
+
+
+def one(target_type, n, work, extra=()):
+    d = Path(work) / target_type
+    shutil.rmtree(d, ignore_errors=True)
+    d.mkdir(parents=True)
+    cmd = sph_command(target_type, n, d, extra)
     wall_sph = sh(cmd, d / "sph.log")
     wall_ho = sh(["handoff", str(d / "sph" / "final.h5"), "-o", str(d / "handoff")], d / "handoff.log")
     wall_re = sh(["reaccumulate", str(d / "handoff"), "-o", str(d / "reacc"), "--no-progress"],
                  d / "reacc.log")
+    return collect(target_type, n, d, extra, {"sph": wall_sph, "handoff": wall_ho,
+                                              "reaccumulate": wall_re})
+
+
+def collect(target_type, n, d, extra=(), walls=None, note=None):
+    """The row of a finished run directory ``d`` (sph/, handoff/, reacc/ inside)."""
+    d = Path(d)
+    walls = walls or {}
     s = json.load(open(d / "sph" / "summary.json"))
     h = json.load(open(d / "handoff" / "handoff.json"))
     r = json.load(open(d / "reacc" / "remnant.json"))
     grav = s.get("self_gravity", {})
     from sph.yaml_loader import load_yaml
     scene = load_yaml(open(d / "sph" / "scene.yaml").read())
-    return {"target_type": target_type, "n_target": n, "extra_sets": list(extra),
-            "courant": scene["time"]["courant"], "gravity_substeps": grav.get("substeps", 1),
-            "gravity_seconds": grav.get("seconds"), "n_particles": s["n_particles"],
-            "n_projectile": s["impact"].get("n_projectile"),
-            "commands": {"sph": " ".join(cmd)},
-            "Q_R": s["Q_R"], "R_C1": s["R_C1"], "sph_steps": s["steps"], "sph_t_end_s": s["t_end"],
-            "termination": s["termination"], "sph_wall_time_s": s["wall_time_s"],
-            "sph_process_wall_s": wall_sph, "handoff_wall_s": wall_ho, "reaccumulate_wall_s": wall_re,
-            "energy_error": s["energy_error"], "dominant_limiter": s["dominant_limiter"],
-            "M_lr_over_M_tot_energy_balance": h["energy_balance"]["M_lr_over_M_tot"],
-            "M_lr_over_M_tot_nbody": r["M_lr_over_M_tot"],
-            "nbody_t_end_s": r.get("t_end"), "nbody_wall_time_s": r.get("wall_time_s"),
-            "n_bodies": h.get("n_bodies"), "n_bodies_final": r.get("n_bodies"),
-            "paper_M_lr_over_M_tot_800s": PAPER[target_type],
-            "row_date_utc": time.strftime("%Y-%m-%dT%H:%MZ", time.gmtime()),
-            "row_cpu": _cpu_model(),
-            "n3000_energy_balance": LOWRES_3000[target_type]}
+    row = {"target_type": target_type, "n_target": n, "extra_sets": list(extra),
+           "courant": scene["time"]["courant"], "gravity_substeps": grav.get("substeps", 1),
+           "gravity_seconds": grav.get("seconds"), "n_particles": s["n_particles"],
+           "n_projectile": s["impact"].get("n_projectile"),
+           "commands": {"sph": " ".join(sph_command(target_type, n, d, extra))},
+           "Q_R": s["Q_R"], "R_C1": s["R_C1"], "sph_steps": s["steps"], "sph_t_end_s": s["t_end"],
+           "termination": s["termination"], "sph_wall_time_s": s["wall_time_s"],
+           "sph_segments": s.get("segments", 1),
+           "sph_process_wall_s": walls.get("sph"), "handoff_wall_s": walls.get("handoff"),
+           "reaccumulate_wall_s": walls.get("reaccumulate"),
+           "energy_error": s["energy_error"], "momentum_error": s["momentum_error"],
+           "dominant_limiter": s["dominant_limiter"],
+           "projectile_kinetic_energy_fraction":
+               s.get("outcome", {}).get("projectile_kinetic_energy_fraction"),
+           "target_mass_fraction_above_escape":
+               s.get("outcome", {}).get("target_mass_fraction_above_escape"),
+           "M_lr_over_M_tot_energy_balance": h["energy_balance"]["M_lr_over_M_tot"],
+           "M_lr_over_M_tot_nbody": r["M_lr_over_M_tot"],
+           "nbody_t_end_s": r.get("t_end"), "nbody_wall_time_s": r.get("wall_time_s"),
+           "n_bodies": h.get("n_bodies"), "n_bodies_final": r.get("n_bodies"),
+           "paper_M_lr_over_M_tot_800s": PAPER[target_type],
+           "row_date_utc": time.strftime("%Y-%m-%dT%H:%MZ", time.gmtime()),
+           "row_cpu": _cpu_model(),
+           "n3000_energy_balance": LOWRES_3000[target_type]}
+    if note:
+        row["note"] = note
+    return row
 
 
 def main(argv=None):
@@ -103,12 +126,17 @@ def main(argv=None):
     ap.add_argument("--set", action="append", default=[], dest="sets", metavar="KEY=VALUE",
                     help="extra scene override for the sph stage (repeatable)")
     ap.add_argument("--work", default="benchmarks/paper/run/fig4")
+    ap.add_argument("--collect", action="store_true",
+                    help="do not run: build the rows from the finished runs under --work "
+                         "(e.g. a run resumed by hand with more threads)")
+    ap.add_argument("--note", default=None, help="a note stored with the rows (--collect)")
     ap.add_argument("-o", "--output", default="benchmarks/paper/fig4.json")
     args = ap.parse_args(argv)
     out = Path(args.output)
     rows = json.load(open(out))["rows"] if out.exists() else []
     for t in args.types:
-        row = one(t, args.n, args.work, args.sets)
+        row = (collect(t, args.n, Path(args.work) / t, args.sets, note=args.note) if args.collect
+               else one(t, args.n, args.work, args.sets))
         rows = [x for x in rows if not (x["target_type"] == t and x["n_target"] == args.n
                                         and x.get("extra_sets", []) == args.sets)] + [row]
         print(json.dumps({k: row[k] for k in ("target_type", "n_particles", "sph_t_end_s",
