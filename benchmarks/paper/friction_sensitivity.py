@@ -1,0 +1,61 @@
+"""Issue 14: why the friction target of Jutzi (2015) Fig. 4 keeps 0.83 of M_tot (paper 0.67).
+
+The Fig. 4 collision on target type 2 (`friction`) at n_target = 2000, to the settling stop,
+once at the defaults and once per changed setting (friction coefficient, shear modulus,
+artificial viscosity, Balsara switch); each through the three stage CLIs (``fig4.one``).
+The friction target converged in N between 1e4 and 3e4 (README section 1), so the
+sensitivities at 2000 indicate which setting could move it by the missing 0.15.
+
+    NUMBA_NUM_THREADS=1 python benchmarks/paper/friction_sensitivity.py [--n 2000]
+        [--work /tmp/friction_sens] [-o benchmarks/paper/friction_sensitivity.json]
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import time
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+
+from fig4 import _cpu_model, one  # noqa: E402
+
+#: name -> extra scene keys; shear modulus of qstar_target_2 is 7.93 GPa (docs/materials.md)
+VARIANTS = {
+    "default": [],
+    "mu_d 0.6": ["materials.target.damaged_friction_mu_d=0.6",
+                 "materials.target.internal_friction_mu_i=0.6"],
+    "mu_d 0.4": ["materials.target.damaged_friction_mu_d=0.4",
+                 "materials.target.internal_friction_mu_i=0.4"],
+    "shear modulus / 3": ["materials.target.shear_modulus=2.64e9"],
+    "shear modulus x 3": ["materials.target.shear_modulus=2.38e10"],
+    "AV alpha 0.5, beta 1": ["artificial_viscosity.alpha=0.5", "artificial_viscosity.beta=1.0"],
+    "Balsara off": ["artificial_viscosity.balsara=false"],
+}
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--n", type=int, default=2000)
+    ap.add_argument("--variants", nargs="+", default=list(VARIANTS))
+    ap.add_argument("--work", default="/tmp/friction_sens")
+    ap.add_argument("-o", "--output", default="benchmarks/paper/friction_sensitivity.json")
+    args = ap.parse_args(argv)
+    rows = []
+    for i, name in enumerate(args.variants):
+        row = one("friction", args.n, Path(args.work) / f"v{i}", VARIANTS[name])
+        row["variant"] = name
+        rows.append(row)
+        print(json.dumps({k: row[k] for k in ("variant", "M_lr_over_M_tot_energy_balance",
+                                              "M_lr_over_M_tot_nbody", "sph_wall_time_s")}),
+              flush=True)
+        json.dump({"benchmark": "Jutzi 2015 Fig. 4 friction target: sensitivity at low resolution",
+                   "units": "SI", "machine": {"lscpu_model_name": _cpu_model()},
+                   "date_utc": time.strftime("%Y-%m-%dT%H:%MZ", time.gmtime()),
+                   "rows": rows}, open(args.output, "w"), indent=1)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
