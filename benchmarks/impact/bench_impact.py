@@ -15,16 +15,16 @@ mean damage and the ejected mass fraction (speed above the two-body escape speed
 from __future__ import annotations
 
 import argparse
-import json
 import math
 import os
-import platform
 import sys
 import tempfile
 import time
 from pathlib import Path
 
 import numpy as np
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))   # benchmarks/: bench_machine
+from bench_machine import report  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT))
@@ -92,21 +92,13 @@ def main(argv=None) -> int:
     ap.add_argument("--crossing-times", type=float, default=5.0)
     ap.add_argument("-o", "--output", default=str(Path(__file__).with_name("results.json")))
     args = ap.parse_args(argv)
-    import numba
     rows = []
     for n in args.n:
         row = run(n, args.crossing_times)
         rows.append(row)
-        print(json.dumps({k: row[k] for k in ("n_particles", "steps", "wall_time_s",
-                                              "dominant_limiter", "energy_error",
-                                              "M_lr_over_M_tot_energy_balance")}), flush=True)
-        with open(args.output, "w") as f:
-            json.dump({"machine": {"platform": platform.platform(),
-                                   "python": platform.python_version(),
-                                   "numba": numba.__version__, "cpu_count": os.cpu_count(),
-                                   "numba_threads": numba.config.NUMBA_NUM_THREADS,
-                                   "note": "shared 2-core machine, other jobs running"},
-                       "units": "SI", "runs": rows}, f, indent=1)
+        report(row, ("n_particles", "steps", "wall_time_s", "dominant_limiter", "energy_error",
+                     "M_lr_over_M_tot_energy_balance"), args.output, rows,
+               "shared 2-core machine, other jobs running")
     return 0
 
 

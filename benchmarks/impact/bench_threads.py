@@ -29,6 +29,8 @@ import sys
 import tempfile
 import time
 from pathlib import Path
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))   # benchmarks/: bench_machine
+from bench_machine import cpu_model as _cpu_model  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[2]
 SETS = ["impact.target_type=basalt_intact", "impact.projectile_radius=2000",
@@ -40,12 +42,6 @@ OPENSPH = {"n": 10755, "steps": 400, "t_reached": 21.0,
            (1, False): 1.54e5, (1, True): 3.39e4, (2, False): 2.84e5, (2, True): 6.11e4}
 
 
-def _cpu_model() -> str:
-    out = subprocess.run(["lscpu"], capture_output=True, text=True).stdout
-    for line in out.splitlines():
-        if line.startswith("Model name"):
-            return line.split(":", 1)[1].strip()
-    return platform.processor()
 
 
 def impact(threads: int, gravity: bool, work: Path, substeps: int = 1) -> dict:

@@ -14,14 +14,12 @@ Q'*_RD of their eqs. 11-12, 23 and 28 (c* = 1.9, mu-bar = 0.36;
 from __future__ import annotations
 
 import argparse
-import json
 import sys
-import time
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-from fig4 import _cpu_model, one  # noqa: E402
+from fig4 import one, report  # noqa: E402
 
 
 def predicted(row: dict, angle: float) -> dict:
@@ -45,13 +43,9 @@ def main(argv=None) -> int:
                   [f"impact.angle_deg={angle:g}"])
         row.update({"angle_deg": angle, **predicted(row, angle)})
         rows.append(row)
-        print(json.dumps({k: row[k] for k in ("angle_deg", "M_lr_over_M_tot_energy_balance",
-                                              "M_lr_over_M_tot_nbody", "M_lr_over_M_tot_ls2012",
-                                              "sph_wall_time_s")}), flush=True)
-        json.dump({"benchmark": "Jutzi 2015 Fig. 4 hydro target against the oblique LS2012 law",
-                   "units": "SI", "machine": {"lscpu_model_name": _cpu_model()},
-                   "date_utc": time.strftime("%Y-%m-%dT%H:%MZ", time.gmtime()),
-                   "rows": rows}, open(args.output, "w"), indent=1)
+        report(row, ("angle_deg", "M_lr_over_M_tot_energy_balance", "M_lr_over_M_tot_nbody",
+                     "M_lr_over_M_tot_ls2012", "sph_wall_time_s"), args.output,
+               "Jutzi 2015 Fig. 4 hydro target against the oblique LS2012 law", rows)
     return 0
 
 

@@ -22,6 +22,8 @@ import subprocess
 import sys
 import time
 from pathlib import Path
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))   # benchmarks/: bench_machine
+from bench_machine import cpu_model as _cpu_model  # noqa: E402
 
 CASES = {("hydro", "default"): "qstar_target_1", ("hydro", "stiff"): "qstar_target_1_stiff",
          ("friction", "default"): "qstar_target_2", ("friction", "stiff"): "qstar_target_2_stiff"}
@@ -91,14 +93,6 @@ def collect(target_type, variant, work):
             "paper_M_lr_over_M_tot_800s": PAPER[target_type]}
 
 
-def _cpu_model() -> str:
-    try:
-        for line in open("/proc/cpuinfo"):
-            if line.startswith("model name"):
-                return line.split(":", 1)[1].strip() + " (shared 2-core development machine)"
-    except OSError:
-        pass
-    return platform.machine()
 
 
 def main(argv=None):

@@ -31,6 +31,8 @@ import subprocess
 import sys
 import time
 from pathlib import Path
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))   # benchmarks/: bench_machine
+from bench_machine import cpu_model as _cpu_model  # noqa: E402
 
 PAPER = {"hydro": 0.10, "friction": 0.67, "friction_crushing": 0.82,
          "friction_crushing_cohesion": 0.82}
@@ -38,14 +40,14 @@ LOWRES_3000 = {"hydro": 0.64, "friction": 0.82, "friction_crushing": 0.91,
                "friction_crushing_cohesion": 0.91}   # benchmarks/impact/fig4_lowres.json
 
 
-def _cpu_model() -> str:
-    try:
-        for line in open("/proc/cpuinfo"):
-            if line.startswith("model name"):
-                return line.split(":", 1)[1].strip()
-    except OSError:
-        pass
-    return platform.processor() or platform.machine()
+
+
+def report(row, keys, output, title, rows):
+    """Print ``keys`` of ``row`` as one JSON line and (re)write ``output`` with every row so far."""
+    print(json.dumps({k: row[k] for k in keys}), flush=True)
+    json.dump({"benchmark": title, "units": "SI", "machine": {"lscpu_model_name": _cpu_model()},
+               "date_utc": time.strftime("%Y-%m-%dT%H:%MZ", time.gmtime()), "rows": rows},
+              open(output, "w"), indent=1)
 
 
 def sh(cmd, log):

@@ -17,7 +17,6 @@ Writes ``fig4_resolution.json`` and ``fig4_resolution.png``.
 from __future__ import annotations
 
 import json
-import math
 from collections import defaultdict
 from pathlib import Path
 

@@ -12,14 +12,12 @@ sensitivities at 2000 indicate which setting could move it by the missing 0.15.
 from __future__ import annotations
 
 import argparse
-import json
 import sys
-import time
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-from fig4 import _cpu_model, one  # noqa: E402
+from fig4 import one, report  # noqa: E402
 
 #: name -> extra scene keys; shear modulus of qstar_target_2 is 7.93 GPa (docs/materials.md)
 VARIANTS = {
@@ -47,13 +45,9 @@ def main(argv=None) -> int:
         row = one("friction", args.n, Path(args.work) / f"v{i}", VARIANTS[name])
         row["variant"] = name
         rows.append(row)
-        print(json.dumps({k: row[k] for k in ("variant", "M_lr_over_M_tot_energy_balance",
-                                              "M_lr_over_M_tot_nbody", "sph_wall_time_s")}),
-              flush=True)
-        json.dump({"benchmark": "Jutzi 2015 Fig. 4 friction target: sensitivity at low resolution",
-                   "units": "SI", "machine": {"lscpu_model_name": _cpu_model()},
-                   "date_utc": time.strftime("%Y-%m-%dT%H:%MZ", time.gmtime()),
-                   "rows": rows}, open(args.output, "w"), indent=1)
+        report(row, ("variant", "M_lr_over_M_tot_energy_balance", "M_lr_over_M_tot_nbody",
+                     "sph_wall_time_s"), args.output,
+               "Jutzi 2015 Fig. 4 friction target: sensitivity at low resolution", rows)
     return 0
 
 

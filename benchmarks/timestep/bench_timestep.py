@@ -31,7 +31,6 @@ import argparse
 import glob
 import json
 import os
-import platform
 import subprocess
 import sys
 import tempfile
@@ -39,6 +38,8 @@ import time
 from pathlib import Path
 
 import numpy as np
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))   # benchmarks/: bench_machine
+from bench_machine import report  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT))
@@ -124,7 +125,6 @@ def main(argv=None) -> int:
     ap.add_argument("--snapshot-interval", type=float, default=1.0)
     ap.add_argument("-o", "--output", default=str(Path(__file__).with_name("results.json")))
     args = ap.parse_args(argv)
-    import numba
     rows = []
     if os.path.exists(args.output):
         with open(args.output) as f:
@@ -148,30 +148,13 @@ def main(argv=None) -> int:
                            "failed": f"{type(exc).__name__}: {exc}"}
                 row["t_end_requested"] = args.t_end
                 rows.append(row)
-                print(json.dumps({k: row.get(k) for k in (
-                    "n_target", "projectile_radius", "seed", "courant", "steps", "wall_time_s",
-                    "energy_error", "M_lr_over_M_tot", "dominant_limiter", "failed")}),
-                      flush=True)
-                with open(args.output, "w") as f:
-                    json.dump({"machine": {"cpu": _cpu_model(), "platform": platform.platform(),
-                                           "python": platform.python_version(),
-                                           "numba": numba.__version__,
-                                           "cpu_count": os.cpu_count(),
-                                           "numba_threads": numba.config.NUMBA_NUM_THREADS,
-                                           "note": "shared 2-core machine, other jobs running"},
-                               "units": "SI", "runs": rows}, f, indent=1)
+                report(row, ("n_target", "projectile_radius", "seed", "courant", "steps",
+                             "wall_time_s", "energy_error", "M_lr_over_M_tot",
+                             "dominant_limiter", "failed"), args.output, rows,
+                       "shared 2-core machine, other jobs running")
     return 0
 
 
-def _cpu_model() -> str:
-    try:
-        out = subprocess.run(["lscpu"], capture_output=True, text=True).stdout
-        for line in out.splitlines():
-            if line.startswith("Model name"):
-                return line.split(":", 1)[1].strip()
-    except OSError:
-        pass
-    return platform.processor()
 
 
 if __name__ == "__main__":
