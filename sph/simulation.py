@@ -110,6 +110,8 @@ class Simulation:
         self.process_seconds: Counter = Counter()
         self.scheme = scheme if scheme is not None else FluidScheme()
         self.processes = list(processes)
+        # the processes with step hooks (gravity cycles), found once rather than every step
+        self._cycled = [proc for proc in self.processes if hasattr(proc, "begin_step")]
         n = particles.n
         self.arrays: dict[str, np.ndarray] = {}
         self.acceleration = self.register("acceleration", np.zeros((n, 3)))
@@ -288,11 +290,10 @@ class Simulation:
         if self.stepper is not None:
             self.stepper.step(dt)     # one cycle of individual steps
             return
-        # gravity cycles (sph.gravity.process, gravity.substeps > 1): the opening half-kick,
-        # and the step shortened to end the cycle on time
-        cycled = [proc for proc in self.processes if hasattr(proc, "begin_step")]
-        for proc in cycled:
-            dt = proc.begin_step(self, dt)
+        # gravity cycles (sph.gravity.process, gravity.substeps > 1): the opening half-kick
+        # of a cycle, and whether this step closes it
+        for proc in self._cycled:
+            proc.begin_step(self, dt)
         half = 0.5 * dt
         p = self.particles
         kick(self._velocity_half, p.velocity, self.acceleration, half)
@@ -308,7 +309,7 @@ class Simulation:
         kick(p.velocity, self._velocity_half, self.acceleration, half)
         for name, rate in self._evolved:
             kick(self.state(name), self._half[name], self.arrays[rate], half)
-        for proc in cycled:
+        for proc in self._cycled:
             proc.end_step(self, dt)
         self.constrain()
         self.step_count += 1

@@ -171,20 +171,19 @@ class SelfGravity:
         velocity = sim.particles.velocity
         velocity += impulse_time * sim.arrays["gravity_acceleration"]
 
-    def begin_step(self, sim, dt: float) -> float:
-        """Open a cycle if none is open (the opening half-kick, Delta_open / 2 with
-        Delta_open = k dt); mark the step that ends it. The step size is not changed."""
+    def begin_step(self, sim, dt: float) -> None:
+        """Before a step of size ``dt``: open a cycle if none is open (the opening half-kick,
+        Delta_open / 2 with Delta_open = k dt, no longer than to the landing time) and mark
+        whether this step ends it (its k-th step, or the one that lands)."""
         if self.substeps == 1:
-            return dt
+            return
+        landing = getattr(sim, "landing_time", np.inf)
         if self.steps_left == 0:
-            landing = getattr(sim, "landing_time", np.inf)
             self.cycle_length = min(self.substeps * dt, max(landing - sim.time, dt))
             self.cycle_elapsed = 0.0
             self.steps_left = self.substeps
             self._kick(sim, 0.5 * self.cycle_length)
-        landing = getattr(sim, "landing_time", np.inf)
         self.due = self.steps_left == 1 or sim.time + dt >= landing * (1.0 - 1e-12)
-        return dt
 
     def end_step(self, sim, dt: float) -> None:
         """After the step's rate evaluation: count the step; if it ended the cycle, the
