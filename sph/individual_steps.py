@@ -45,9 +45,16 @@ stated in ``benchmarks/individual_steps/README.md``. At the end of a cycle all p
 synchronised with fresh rates, so checkpoints (written between cycles) resume bit for bit,
 and the settling criterion and the diagnostics see a synchronised state.
 
-Supported physics: the fluid scheme with self-gravity, external gravity and walls. The
-strength (stress tensor), damage and porosity processes are refused (their rates are not
-yet evaluated for the active particles only). Self-gravity is evaluated for the active
+Supported physics: the fluid and the solid scheme (stress tensor, yield), Grady-Kipp damage,
+P-alpha porosity, self-gravity, external gravity and walls. The pair loops of both schemes run
+over the active particles only. Inactive particles enter with their predicted state: the
+deviatoric stress, ``D^(1/3)`` and the distention are evolved fields like u and are predicted
+as above, and the constraints (yield surface, damage limits, crush curve) are applied to the
+predicted values, as the global step applies them after its predictor; the per-particle
+process rates (stress rate, damage and distention rates) are kept for the inactive rows.
+The damage and distention step limiters act per particle (each particle's own rate limits
+its own step; :meth:`particle_time_steps` of those processes) instead of capping every
+particle's step as they do with global steps. Self-gravity is evaluated for the active
 particles only (the tree's target subset; sources are all particles), and for all at the
 synchronising end of a cycle.
 """
@@ -70,16 +77,15 @@ DEFAULT_MAX_LEVEL_DIFFERENCE = 2
 #: particle_limiter code of a particle whose step a process limiter or dt_max capped
 CAPPED = -2
 #: process classes whose rates are evaluated correctly for an active subset
-SUPPORTED_PROCESSES = ("SelfGravity", "ExternalGravity", "RigidWalls")
+SUPPORTED_PROCESSES = ("SelfGravity", "ExternalGravity", "RigidWalls", "DamageProcess",
+                       "PorosityProcess")
+SUPPORTED_SCHEMES = ("FluidScheme", "SolidScheme")
+#: particle_limiter code of process k's per-particle limiter: PROCESS_LIMITER - k
+PROCESS_LIMITER = -3
 
 
 def refusal(scene: dict) -> str | None:
     """Why a scene cannot run with individual steps (None if it can)."""
-    for key in ("strength", "damage", "porosity"):
-        if scene.get(key, {}).get("enabled"):
-            return (f"scene key time.individual_steps: individual time steps support the "
-                    f"fluid scheme with gravity and walls only; {key}.enabled is true "
-                    f"(set time.individual_steps: false, or switch {key} off)")
     if scene.get("gravity", {}).get("substeps", 1) > 1:
         return ("scene key gravity.substeps: gravity cycles run with global time steps only; "
                 "with time.individual_steps: true each particle's gravity follows its own "
@@ -251,9 +257,9 @@ class HierarchicalSteps:
 
     def __init__(self, sim, max_level: int = DEFAULT_MAX_LEVEL,
                  max_level_difference: int = DEFAULT_MAX_LEVEL_DIFFERENCE):
-        if type(sim.scheme).__name__ != "FluidScheme":
-            raise SceneError(f"scene key time.individual_steps: supported with the fluid "
-                             f"scheme only, not {sim.scheme.name!r} (strength.enabled: false)")
+        if type(sim.scheme).__name__ not in SUPPORTED_SCHEMES:
+            raise SceneError(f"scene key time.individual_steps: not supported with the "
+                             f"scheme {sim.scheme.name!r}")
         for proc in sim.processes:
             if type(proc).__name__ not in SUPPORTED_PROCESSES:
                 raise SceneError(f"scene key time.individual_steps: the process "
@@ -275,6 +281,12 @@ class HierarchicalSteps:
         sim.register("particle_time_step", np.full(n, np.inf))
         sim.register("particle_time_step_limiter", np.full(n, -1, dtype=np.int64))
         self.cap_name = "dt_max"
+        # processes whose step limiter acts per particle (damage, distention) and those
+        # whose limiter caps every particle's step
+        self._per_particle = [proc for proc in sim.processes
+                              if hasattr(proc, "particle_time_steps")]
+        self._capping = [proc for proc in [sim.scheme] + sim.processes
+                         if hasattr(proc, "time_step") and proc not in self._per_particle]
         self.sub_steps = 0
         self.particle_updates = 0
         self.wake_ups = 0
@@ -302,12 +314,14 @@ class HierarchicalSteps:
                             p.velocity, sim.acceleration, p.specific_internal_energy,
                             sim.energy_rate, sim.courant, sim.accel_factor, sim.energy_factor,
                             self.particle_dt, self.particle_limiter)
+        for k, proc in enumerate(self._per_particle):
+            proc.particle_time_steps(sim, active, PROCESS_LIMITER - k, self.particle_dt,
+                                     self.particle_limiter)
         cap, self.cap_name = sim.dt_max, "dt_max"
-        for proc in [sim.scheme] + sim.processes:
-            if hasattr(proc, "time_step"):
-                pdt, pname, _ = proc.time_step(sim)
-                if pdt < cap:
-                    cap, self.cap_name = pdt, pname
+        for proc in self._capping:
+            pdt, pname, _ = proc.time_step(sim)
+            if pdt < cap:
+                cap, self.cap_name = pdt, pname
         if cap < np.inf:
             # a process's limiter (or dt_max) is a global cap: it applies to everybody
             capped = active[self.particle_dt[active] > cap]
@@ -369,6 +383,8 @@ class HierarchicalSteps:
 
     def _limiter_name(self, i) -> str:
         which = int(self.particle_limiter[i])
+        if which <= PROCESS_LIMITER:
+            return self._per_particle[PROCESS_LIMITER - which].limiter_name
         return self.cap_name if which == CAPPED else HYDRO_LIMITERS[which] if which >= 0 else ""
 
     # -- the cycle ----------------------------------------------------------------------

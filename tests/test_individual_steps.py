@@ -12,7 +12,6 @@ import numpy as np
 import pytest
 
 from sph.analysis.analytic import sedov_shock_radius, sod_l1_density_error
-from sph.errors import SceneError
 from sph.io.snapshot import read_snapshot
 from sph.scene import load_scene
 
@@ -165,10 +164,64 @@ def test_level_contrast_is_limited():
     assert new_length[7] == length[7]                         # not woken
 
 
-def test_individual_steps_refuse_strength():
-    with pytest.raises(SceneError, match="individual_steps"):
-        load_scene("impact", ["impact.target_type=friction", "impact.n_target=300"]
-                   + INDIVIDUAL)
+# a porous, cohesive, intact target (Jutzi 2015 target 4: strength with the pressure-dependent
+# yield, Grady-Kipp damage, P-alpha compaction) hit at 3 km/s: every solid process at once
+SOLID_IMPACT = ["impact.target_type=friction_crushing_cohesion", "impact.n_target=400",
+                "impact.target_radius=1000", "impact.projectile_radius=200",
+                "impact.angle_deg=30", "gravity.substeps=1", "output.snapshots=false"]
+
+
+def test_one_level_is_the_global_step_bit_for_bit_for_solids():
+    """Strength, damage, porosity and self-gravity: with max_level = 0 the cycle is the
+    global step (the per-particle damage and distention limiters give the same shortest
+    step as the global caps), bit for bit, through contact."""
+    base = SOLID_IMPACT[:-1]
+    a = _sim("impact", base)
+    b = _sim("impact", base + INDIVIDUAL + ["time.max_level=0"])
+    for _ in range(30):
+        a.step()
+        b.step()
+    assert int(b.stepper.level_updates[1:].sum()) == 0
+    assert a.time == b.time
+    assert float(np.max(a.particles.damage)) > 0.0      # damage has started
+    for name, value in a.particles.fields.items():
+        assert np.array_equal(value, b.particles.fields[name]), name
+
+
+def test_solid_impact_individual_steps_agree_with_global(run_scene_cached):
+    """The target-4 impact above to t = 0.3 s, while damage is still growing (mean D ~ 0.44).
+
+    Measured (global / individual / global at half the Courant number): mean damage 0.4371 /
+    0.4285 / 0.4369; fully damaged mass 0.345 / 0.337 / 0.347; mass-weighted distention
+    2.0542 / 2.0553 / 2.0544; projectile kinetic-energy fraction 0.3263 / 0.3262 / 0.3262.
+    Individual steps delay damage growth slightly (a particle's own damage rate limits only
+    its own step, so a flaw that activates mid-step acts at the step's end): 0.009 in mean D,
+    inside the flaw-seed scatter of the mean damage on an impact, 0.003-0.014
+    (benchmarks/impact/README.md, dt-convergence study); bound 0.02. Distention: bound 1e-3
+    relative (measured 5e-4); kinetic-energy fraction: bound 0.005 (measured 1e-4).
+    """
+    glob, _ = run_scene_cached("impact", SOLID_IMPACT + ["stop.t_end=0.3"])
+    ind, _ = run_scene_cached("impact", SOLID_IMPACT + ["stop.t_end=0.3"] + INDIVIDUAL)
+    assert glob["termination"] == ind["termination"] == "t_end"
+    assert abs(ind["damage"]["mean_damage"] - glob["damage"]["mean_damage"]) < 0.02
+    assert 0.2 < glob["damage"]["mean_damage"] < 0.8       # mid-growth, not saturated
+    rel = (ind["porosity"]["mass_weighted_distention"]
+           / glob["porosity"]["mass_weighted_distention"] - 1.0)
+    assert abs(rel) < 1e-3
+    assert abs(ind["outcome"]["projectile_kinetic_energy_fraction"]
+               - glob["outcome"]["projectile_kinetic_energy_fraction"]) < 0.005
+    steps = ind["individual_steps"]
+    # the shocked region takes the short steps: measured active fraction 0.33 and 0.44 of the
+    # global run's pair interactions
+    assert steps["active_fraction"] < 0.5
+    assert len(steps["particle_updates_per_level"]) >= 3
+    assert ind["pair_interactions"] < 0.6 * glob["pair_interactions"]
+    # conservation: measured energy 2.4e-4 (global 2.3e-5), momentum 5.8e-4 of sum m|v|
+    # (global 1e-10: a pair's impulses act over the two particles' own steps, so momentum is
+    # conserved to the integration error); bounds 1e-3 and 2e-3
+    assert abs(ind["energy_error"]) < 1e-3
+    assert ind["momentum_error"] < 2e-3
+    assert ind["mass_error"] == 0.0
 
 
 def _fields(path):
@@ -178,15 +231,17 @@ def _fields(path):
     return out
 
 
-def test_resume_is_bitwise_with_individual_steps(tmp_path):
-    """A hydro impact with self-gravity (continuity density, the fluid scheme) on
-    individual steps, killed after a checkpoint and resumed: the end state is the same bit
-    for bit (checkpoints fall between cycles, where every particle is synchronised; the
-    levels and particle steps are registered arrays)."""
+@pytest.mark.parametrize("target_type", ["hydro", "friction_crushing_cohesion"])
+def test_resume_is_bitwise_with_individual_steps(tmp_path, target_type):
+    """An impact with self-gravity on individual steps -- the hydro target (continuity
+    density, the fluid scheme) and target 4 (the solid scheme with damage and porosity) --
+    killed after a checkpoint and resumed: the end state is the same bit for bit
+    (checkpoints fall between cycles, where every particle is synchronised; the levels and
+    particle steps are registered arrays)."""
     from sph.cli import main
     from sph.run import run_scene
     from sph.scene import scene_to_yaml
-    sets = ["impact.target_type=hydro", "impact.n_target=300",
+    sets = [f"impact.target_type={target_type}", "impact.n_target=300",
             "impact.projectile_radius=3000", "impact.angle_deg=30",
             "output.checkpoint_interval_steps=5", "output.diagnostics_interval_steps=5",
             "stop.settle.window=0.5", "stop.settle.t_min=0.5",

@@ -133,10 +133,23 @@ def _min_damage_time_step(rate, max_change):
     return best, which
 
 
+@njit(cache=True)
+def damage_particle_time_steps(rate, max_change, active, code, particle_dt, particle_limiter):
+    """Per particle of ``active``: ``particle_dt = min(particle_dt, damage step)``, the
+    limiter code set where the damage step binds (individual time steps)."""
+    for a in range(active.shape[0]):
+        i = active[a]
+        dt = damage_time_step(rate[i], max_change)
+        if dt < particle_dt[i]:
+            particle_dt[i] = dt
+            particle_limiter[i] = code
+
+
 class DamageProcess:
     """Grady-Kipp damage for every material with ``damage_model: grady_kipp``."""
 
     name = "damage"
+    limiter_name = "damage"
 
     def __init__(self, scene: dict):
         self.damage_factor = float(scene["damage"].get("damage_factor", 0.15))
@@ -241,6 +254,13 @@ class DamageProcess:
             return np.inf, "damage", -1
         dt, i = _min_damage_time_step(sim.arrays["damage_cuberoot_rate"], self.damage_factor)
         return dt, "damage", int(i)
+
+    def particle_time_steps(self, sim, active, code, particle_dt, particle_limiter):
+        """The damage limiter per particle (individual time steps, sph.individual_steps):
+        each particle's own ``D^(1/3)`` rate limits its own step only."""
+        if self.damage_factor > 0.0:
+            damage_particle_time_steps(sim.arrays["damage_cuberoot_rate"], self.damage_factor,
+                                       active, code, particle_dt, particle_limiter)
 
     # -- restarts -----------------------------------------------------------------------
     def checkpoint_state(self, sim) -> dict:

@@ -119,10 +119,24 @@ def _min_distention_time_step(distention, rate, factor):
     return best, which
 
 
+@njit(cache=True)
+def distention_particle_time_steps(distention, rate, factor, active, code, particle_dt,
+                                   particle_limiter):
+    """Per particle of ``active``: ``particle_dt = min(particle_dt, distention step)``, the
+    limiter code set where the distention step binds (individual time steps)."""
+    for a in range(active.shape[0]):
+        i = active[a]
+        dt = distention_time_step(distention[i], rate[i], factor)
+        if dt < particle_dt[i]:
+            particle_dt[i] = dt
+            particle_limiter[i] = code
+
+
 class PorosityProcess:
     """P-alpha compaction for every material with a porosity model."""
 
     name = "porosity"
+    limiter_name = "distention"
 
     def __init__(self, scene: dict):
         self.distention_factor = float(scene["porosity"].get("distention_factor", 0.01))
@@ -175,6 +189,15 @@ class PorosityProcess:
                                           sim.arrays["distention_rate"],
                                           self.distention_factor)
         return dt, "distention", int(i)
+
+    def particle_time_steps(self, sim, active, code, particle_dt, particle_limiter):
+        """The distention limiter per particle (individual time steps,
+        sph.individual_steps): each particle's own d alpha/dt limits its own step only."""
+        if self.distention_factor > 0.0:
+            distention_particle_time_steps(sim.particles.distention,
+                                           sim.arrays["distention_rate"],
+                                           self.distention_factor, active, code, particle_dt,
+                                           particle_limiter)
 
     def summary(self, sim) -> dict:
         p = sim.particles

@@ -53,16 +53,19 @@ def _make_solid_density_pass(kernel):
     def solid_density_pass(dim, density_mode, corrected, position, velocity, mass,
                            smoothing_length, density, neighbours, neighbour_count,
                            density_rate_out, velocity_gradient_out, divergence_out, curl_out,
-                           pair_count_out):
-        """Density (or its rate), the (corrected) velocity gradient, div v and |curl v|.
+                           pair_count_out, active):
+        """Density (or its rate), the (corrected) velocity gradient, div v and |curl v|
+        of the particles ``active`` (``arange(n)`` with global steps, the active ones of a
+        sub-step with individual steps, :mod:`sph.individual_steps`); only their rows are
+        written.
 
         Candidates beyond the support (the skin of a reused list) are skipped;
         ``pair_count_out[i]`` counts the pairs inside it. The 3x3 sums are kept in scalars
         (no per-particle allocation inside the parallel loop).
         """
-        n = position.shape[0]
         support2 = SUPPORT * SUPPORT
-        for i in prange(n):
+        for a in prange(active.shape[0]):
+            i = active[a]
             hi = smoothing_length[i]
             xi = position[i, 0]
             yi = position[i, 1]
@@ -241,7 +244,11 @@ def _make_solid_force_pass(kernel, use_artificial_stress):
                          effective_pressure, deviatoric_stress, longitudinal_speed, divergence,
                          curl, neighbours, neighbour_count, av_alpha, av_beta, use_balsara,
                          artificial_stress, artificial_stress_exponent,
-                         acceleration_out, energy_rate_out, signal_speed_out):
+                         acceleration_out, energy_rate_out, signal_speed_out, active):
+        """Acceleration, du/dt and the largest pair signal speed of the particles
+        ``active`` (every particle with global steps); only those rows are written. The
+        per-particle factors are computed for all particles (inactive neighbours enter
+        with their predicted state)."""
         n = position.shape[0]
         support2 = SUPPORT * SUPPORT
         # per-particle factors every neighbour reads: sigma / rho^2 (6 components), the Balsara
@@ -262,7 +269,8 @@ def _make_solid_force_pass(kernel, use_artificial_stress):
                 balsara[i] = balsara_factor(divergence[i], curl[i], longitudinal_speed[i],
                                             smoothing_length[i])
             spacing[i] = (mass[i] / density[i]) ** (1.0 / dim) if use_artificial_stress else 0.0
-        for i in prange(n):
+        for a in prange(active.shape[0]):
+            i = active[a]
             hi = smoothing_length[i]
             rho_i = density[i]
             s00 = sigma_over_rho2[i, 0]
@@ -433,7 +441,7 @@ class SolidScheme:
         solid_density_pass(sim.kernel, sim.dim, sim.density_mode, self.corrected, p.position,
                            p.velocity, p.mass, p.smoothing_length, p.density, nb.neighbours,
                            nb.neighbour_count, sim.density_rate, sim.arrays["velocity_gradient"],
-                           sim.divergence, sim.curl, sim.pair_count)
+                           sim.divergence, sim.curl, sim.pair_count, sim.active)
 
     def force_pass(self, sim):
         p = sim.particles
@@ -452,7 +460,8 @@ class SolidScheme:
                          sim.arrays["longitudinal_speed"], sim.divergence, sim.curl,
                          nb.neighbours, nb.neighbour_count, sim.av_alpha, sim.av_beta,
                          sim.balsara, sim.arrays.get("artificial_stress", self._dummy_tensor),
-                         self.exponent, sim.acceleration, sim.energy_rate, sim.signal_speed)
+                         self.exponent, sim.acceleration, sim.energy_rate, sim.signal_speed,
+                         sim.active)
 
     def constrain(self, sim):
         p = sim.particles
