@@ -54,9 +54,22 @@ predicted values, as the global step applies them after its predictor; the per-p
 process rates (stress rate, damage and distention rates) are kept for the inactive rows.
 The damage and distention step limiters act per particle (each particle's own rate limits
 its own step; :meth:`particle_time_steps` of those processes) instead of capping every
-particle's step as they do with global steps. Self-gravity is evaluated for the active
-particles only (the tree's target subset; sources are all particles), and for all at the
-synchronising end of a cycle.
+particle's step as they do with global steps.
+
+Self-gravity, two ways. By default it is a rate like the SPH forces: evaluated for the
+active particles of each sub-step (the tree's target subset; sources are all particles), and
+for all at the synchronising end of a cycle. With ``gravity.per_cycle: true`` the field is
+evaluated only at the cycle's synchronised end, for all particles, and enters as the two
+impulses of the cycle (impulse splitting, Tuckerman, Berne & Martyna 1992, as the gravity
+cycles of global steps, :mod:`sph.gravity.process`)::
+
+    v += (Delta / 2) a_grav(x_start)      before the cycle's opening half kicks
+    the sub-steps, with the SPH accelerations only
+    v += (Delta / 2) a_grav(x_end)        after the closing half kicks
+
+The cycle is a fixed interval here (it ends synchronised by construction), so the impulses
+are the trapezoid rule exactly, and no cycle is ever open at an output or a stop. The
+gravity acceleration limit C_a sqrt(h / |a_grav|) caps the cycle.
 """
 from __future__ import annotations
 
@@ -287,6 +300,9 @@ class HierarchicalSteps:
                               if hasattr(proc, "particle_time_steps")]
         self._capping = [proc for proc in [sim.scheme] + sim.processes
                          if hasattr(proc, "time_step") and proc not in self._per_particle]
+        # self-gravity once per cycle (gravity.per_cycle): opening and closing impulses
+        self._cycle_gravity = [proc for proc in sim.processes
+                               if getattr(proc, "per_cycle", False)]
         self.sub_steps = 0
         self.particle_updates = 0
         self.wake_ups = 0
@@ -431,6 +447,8 @@ class HierarchicalSteps:
         self.level_histograms.append(np.bincount(self.level, minlength=TICK_BITS))
         summation = sim.density_mode == 0
         density_begin = p.density.copy() if summation else None
+        for proc in self._cycle_gravity:
+            proc.open_individual_cycle(sim, cycle)
         for state, opening, rate in self._fields():
             half_kick(opening, state, rate, everybody, tick_length, dt_tick)
         t0 = sim.time
@@ -449,9 +467,15 @@ class HierarchicalSteps:
                                  tick_length, tick, dt_tick)
             sim.constrain()
             active = np.flatnonzero(step_end == tick)
+            if tick == CYCLE_TICKS:
+                for proc in self._cycle_gravity:
+                    proc.renew_at_cycle_end()
             self._rates(active)
             for state, opening, rate in self._fields():
                 half_kick(state, opening, rate, active, tick_length, dt_tick)
+            if tick == CYCLE_TICKS:
+                for proc in self._cycle_gravity:
+                    proc.close_individual_cycle(sim, cycle)
             sim.constrain()
             sub_steps += 1
             updates += active.size

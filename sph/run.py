@@ -73,7 +73,8 @@ def build_processes(scene: dict, particles, materials):
         processes.append(SelfGravity(gravity["G"], gravity["theta"],
                                      rebuild_displacement=gravity["rebuild_displacement"],
                                      rebuild_interval=gravity["rebuild_interval"],
-                                     substeps=gravity["substeps"]))
+                                     substeps=gravity["substeps"],
+                                     per_cycle=bool(gravity.get("per_cycle", False))))
     if gravity.get("external"):
         from sph.boundaries import ExternalGravity
         processes.append(ExternalGravity(gravity["external"]))

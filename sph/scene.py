@@ -44,7 +44,7 @@ DEFAULTS = {
     "gravity": {"self_gravity": False, "G": GRAVITATIONAL_CONSTANT, "theta": 0.5,
                 "rebuild_displacement": DEFAULT_REBUILD_DISPLACEMENT,
                 "rebuild_interval": DEFAULT_REBUILD_INTERVAL,
-                "substeps": DEFAULT_GRAVITY_SUBSTEPS},
+                "substeps": DEFAULT_GRAVITY_SUBSTEPS, "per_cycle": False},
     "walls": [],
     # courant 0.6 (was 0.3): with the signal speed c_i + c_j - 3 w_ij (two sound speeds at
     # rest, the longitudinal one for solids) this is dt = 0.3 h / c_l at rest. The linearised
@@ -178,6 +178,10 @@ def validate_scene(scene: dict) -> None:
         reason = refusal(scene)
         if reason:
             raise SceneError(reason)
+    elif scene.get("gravity", {}).get("per_cycle"):
+        raise SceneError("scene key gravity.per_cycle: gravity once per cycle needs "
+                         "time.individual_steps: true (with global steps, gravity.substeps "
+                         "sets how many steps share one gravity evaluation)")
     smoothing = scene.get("smoothing", {})
     if "h_max" in smoothing and smoothing["h_max"] <= smoothing.get("h_min", 0.0):
         raise SceneError(f"scene key smoothing.h_max: value {smoothing['h_max']!r} must exceed "

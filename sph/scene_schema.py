@@ -79,6 +79,8 @@ SCENE_SCHEMA = {
                 "rebuild_interval": {"type": "integer", "minimum": 0},
                 # SPH steps per gravity evaluation (impulse multiple time stepping)
                 "substeps": {"type": "integer", "minimum": 1},
+                # individual time steps: the tree once per cycle, as two impulses
+                "per_cycle": {"type": "boolean"},
                 "external": VECTOR,
             },
         },

@@ -12,6 +12,7 @@ import numpy as np
 import pytest
 
 from sph.analysis.analytic import sedov_shock_radius, sod_l1_density_error
+from sph.errors import SceneError
 from sph.io.snapshot import read_snapshot
 from sph.scene import load_scene
 
@@ -224,6 +225,47 @@ def test_solid_impact_individual_steps_agree_with_global(run_scene_cached):
     assert ind["mass_error"] == 0.0
 
 
+def test_gravity_once_per_cycle_agrees_with_gravity_per_sub_step(tmp_path):
+    """gravity.per_cycle: the tree at the cycle ends only, as two impulses, against gravity
+    as a rate of the active particles at every sub-step. The Fig. 4 geometry (R_t = 100 km,
+    hydro, 3 km/s, 45 deg) at 300 target particles to t = 200 s, where the debris moves at
+    ~10^2 m/s against an escape speed of 85 m/s, so gravity shapes the velocities.
+
+    Measured: rms velocity difference 9.6e-5 of the rms speed (bound 1e-3, an order of
+    magnitude above: the trapezoid impulses differ from the per-sub-step field by
+    O(Delta^2) of the gravity's variation); energy error 1.2e-4 against 0.9e-4 (bound the
+    global step's 1e-3); 38 tree evaluations against 100.
+    """
+    from sph.run import run_scene
+    base = ["impact.target_type=hydro", "impact.n_target=300", "impact.target_radius=100000",
+            "impact.projectile_radius=27000", "impact.angle_deg=45", "impact.speed=3000",
+            "stop.t_end=200", "output.snapshots=false"] + INDIVIDUAL
+    runs = {}
+    for name, extra in (("rate", []), ("cycle", ["gravity.per_cycle=true"])):
+        out = tmp_path / name
+        summary = run_scene(load_scene("impact", base + extra), str(out))
+        particles, _ = read_snapshot(str(out / "final.h5"))
+        order = np.argsort(particles.id)
+        runs[name] = (summary, particles.velocity[order])
+    rate, v_rate = runs["rate"]
+    cycle, v_cycle = runs["cycle"]
+    assert rate["t_end"] == cycle["t_end"] == 200.0
+    rms = np.sqrt(np.mean(np.sum(v_rate ** 2, axis=1)))
+    assert np.sqrt(np.mean(np.sum((v_cycle - v_rate) ** 2, axis=1))) < 1e-3 * rms
+    assert abs(cycle["energy_error"]) < 1e-3
+    assert cycle["momentum_error"] < 2e-3
+    gravity = cycle["self_gravity"]
+    assert gravity["per_cycle"] and gravity["cycles"] == cycle["steps"]
+    # one evaluation per cycle (and one at t = 0), fewer than one per sub-step
+    assert gravity["evaluations"] == cycle["steps"] + 1
+    assert gravity["evaluations"] < 0.5 * rate["self_gravity"]["evaluations"]
+
+
+def test_gravity_per_cycle_needs_individual_steps():
+    with pytest.raises(SceneError, match="gravity.per_cycle"):
+        load_scene("impact", ["impact.n_target=300", "gravity.per_cycle=true"])
+
+
 def _fields(path):
     with h5py.File(path, "r") as f:
         out = {name: d[()] for name, d in f["particles"].items()}
@@ -231,17 +273,21 @@ def _fields(path):
     return out
 
 
-@pytest.mark.parametrize("target_type", ["hydro", "friction_crushing_cohesion"])
-def test_resume_is_bitwise_with_individual_steps(tmp_path, target_type):
+@pytest.mark.parametrize("target_type, gravity", [("hydro", "false"),
+                                                  ("friction_crushing_cohesion", "false"),
+                                                  ("friction", "true")])
+def test_resume_is_bitwise_with_individual_steps(tmp_path, target_type, gravity):
     """An impact with self-gravity on individual steps -- the hydro target (continuity
     density, the fluid scheme) and target 4 (the solid scheme with damage and porosity) --
     killed after a checkpoint and resumed: the end state is the same bit for bit
     (checkpoints fall between cycles, where every particle is synchronised; the levels and
-    particle steps are registered arrays)."""
+    particle steps are registered arrays); with gravity once per cycle too (no cycle is
+    open between cycles)."""
     from sph.cli import main
     from sph.run import run_scene
     from sph.scene import scene_to_yaml
     sets = [f"impact.target_type={target_type}", "impact.n_target=300",
+            f"gravity.per_cycle={gravity}",
             "impact.projectile_radius=3000", "impact.angle_deg=30",
             "output.checkpoint_interval_steps=5", "output.diagnostics_interval_steps=5",
             "stop.settle.window=0.5", "stop.settle.t_min=0.5",

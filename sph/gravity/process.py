@@ -88,7 +88,7 @@ class SelfGravity:
     def __init__(self, G: float = GRAVITATIONAL_CONSTANT, theta: float = DEFAULT_THETA,
                  rebuild_displacement: float = DEFAULT_REBUILD_DISPLACEMENT,
                  rebuild_interval: int = DEFAULT_REBUILD_INTERVAL,
-                 substeps: int = DEFAULT_GRAVITY_SUBSTEPS):
+                 substeps: int = DEFAULT_GRAVITY_SUBSTEPS, per_cycle: bool = False):
         if not G > 0.0:
             raise ValueError(f"self-gravity: G must be > 0 m^3 kg^-1 s^-2, got {G!r}")
         if not (0.0 < theta <= 1.0):
@@ -102,6 +102,9 @@ class SelfGravity:
             raise ValueError(f"self-gravity: scene key gravity.substeps: value {substeps!r} "
                              f"must be an integer >= 1")
         self.substeps = int(substeps)
+        # individual time steps (sph.individual_steps) with gravity.per_cycle: the field is
+        # evaluated at the synchronised ends of a cycle and applied as its two impulses
+        self.per_cycle = bool(per_cycle)
         self.solver = None
         self.seconds = 0.0
         # the open gravity cycle (substeps > 1): its length Delta, the model time left in it,
@@ -150,7 +153,7 @@ class SelfGravity:
         self.seconds += _time.perf_counter() - start
 
     def add_rates(self, sim) -> None:
-        if self.substeps > 1:
+        if self.substeps > 1 or self.per_cycle:
             # gravity cycles: the field is renewed by the step that ends a cycle (and at
             # t = 0) and enters the velocities as impulses (end_step), not as a rate
             if self.due:
@@ -211,10 +214,28 @@ class SelfGravity:
         self._close(sim)
         self.due = True
 
+    # -- gravity once per cycle of individual time steps (per_cycle) ---------------------
+    def open_individual_cycle(self, sim, cycle: float) -> None:
+        """Start of a cycle of individual steps, every particle synchronised: the opening
+        impulse (cycle / 2) a_grav(x_start), the field of the last cycle's end."""
+        self._kick(sim, 0.5 * cycle)
+        self.due = False
+
+    def renew_at_cycle_end(self) -> None:
+        """The next rate evaluation is the cycle's last (all particles active): renew the
+        field there, at the cycle's end positions."""
+        self.due = True
+
+    def close_individual_cycle(self, sim, cycle: float) -> None:
+        """End of the cycle: the closing impulse (cycle / 2) a_grav(x_end)."""
+        self._kick(sim, 0.5 * cycle)
+        self.cycles += 1
+
     def time_step(self, sim):
         """Gravity's acceleration limit on the cycle, dt <= C_a sqrt(h / |a_grav|) / k
-        (with k = 1 the acceleration limiter already sees gravity: no limit here)."""
-        if self.substeps == 1 or sim.accel_factor <= 0.0:
+        (with k = 1 the acceleration limiter already sees gravity: no limit here; once per
+        cycle of individual steps the limit caps the cycle, k = 1)."""
+        if (self.substeps == 1 and not self.per_cycle) or sim.accel_factor <= 0.0:
             return np.inf, "gravity", -1
         a = np.sqrt(np.einsum("ij,ij->i", sim.arrays["gravity_acceleration"],
                               sim.arrays["gravity_acceleration"]))
@@ -264,6 +285,7 @@ class SelfGravity:
             "rebuild_displacement": self.rebuild_displacement,
             "rebuild_interval": self.rebuild_interval,
             "substeps": self.substeps,
+            "per_cycle": self.per_cycle,
             "cycles": self.cycles,
         }}
 
