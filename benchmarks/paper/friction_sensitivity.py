@@ -12,6 +12,7 @@ sensitivities at 2000 indicate which setting could move it by the missing 0.15.
 from __future__ import annotations
 
 import argparse
+import json
 import sys
 from pathlib import Path
 
@@ -30,6 +31,13 @@ VARIANTS = {
     "shear modulus x 3": ["materials.target.shear_modulus=2.38e10"],
     "AV alpha 0.5, beta 1": ["artificial_viscosity.alpha=0.5", "artificial_viscosity.beta=1.0"],
     "Balsara off": ["artificial_viscosity.balsara=false"],
+    # numerical and set-up choices (session 6)
+    "no lithostatic start": ["impact.lithostatic=false"],
+    "corrected gradients": ["strength.corrected_gradients=true"],
+    # "density=summation" was tried: the run stops at step 1 (u < 0 at the free surface,
+    # where the summation underestimates the density), the reason the impact uses continuity
+    "Courant 0.3": ["time.courant=0.3"],
+    "melt softening off": ["materials.target.melt_energy_u_melt=0"],
 }
 
 
@@ -40,9 +48,13 @@ def main(argv=None) -> int:
     ap.add_argument("--work", default="/tmp/friction_sens")
     ap.add_argument("-o", "--output", default="benchmarks/paper/friction_sensitivity.json")
     args = ap.parse_args(argv)
-    rows = []
-    for i, name in enumerate(args.variants):
-        row = one("friction", args.n, Path(args.work) / f"v{i}", VARIANTS[name])
+    out = Path(args.output)
+    # rows of variants not run now are kept (one file for every variant measured)
+    rows = [r for r in (json.load(open(out))["rows"] if out.exists() else [])
+            if r.get("variant") not in args.variants]
+    for name in args.variants:
+        row = one("friction", args.n, Path(args.work) / name.replace(" ", "_").replace("/", ""),
+                  VARIANTS[name])
         row["variant"] = name
         rows.append(row)
         report(row, ("variant", "M_lr_over_M_tot_energy_balance", "M_lr_over_M_tot_nbody",
