@@ -178,7 +178,8 @@ def test_one_level_is_the_global_step_bit_for_bit_for_solids():
     step as the global caps), bit for bit, through contact."""
     base = SOLID_IMPACT[:-1]
     a = _sim("impact", base)
-    b = _sim("impact", base + INDIVIDUAL + ["time.max_level=0"])
+    # gravity as a rate (per_cycle off): the global step's arithmetic
+    b = _sim("impact", base + INDIVIDUAL + ["time.max_level=0", "gravity.per_cycle=false"])
     for _ in range(30):
         a.step()
         b.step()
@@ -241,7 +242,8 @@ def test_gravity_once_per_cycle_agrees_with_gravity_per_sub_step(tmp_path):
             "impact.projectile_radius=27000", "impact.angle_deg=45", "impact.speed=3000",
             "stop.t_end=200", "output.snapshots=false"] + INDIVIDUAL
     runs = {}
-    for name, extra in (("rate", []), ("cycle", ["gravity.per_cycle=true"])):
+    for name, extra in (("rate", ["gravity.per_cycle=false"]),
+                        ("cycle", ["gravity.per_cycle=true"])):
         out = tmp_path / name
         summary = run_scene(load_scene("impact", base + extra), str(out))
         particles, _ = read_snapshot(str(out / "final.h5"))

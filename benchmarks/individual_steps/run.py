@@ -69,7 +69,7 @@ def check(case: str, out: str) -> dict:
 #: the step schemes compared: global steps (the scene's gravity cadence: the impact's cycles
 #: of 4 SPH steps), individual steps with gravity a rate of the active particles, and
 #: individual steps with the tree once per cycle (gravity.per_cycle)
-MODES = {"global": [], "individual": ["time.individual_steps=true"],
+MODES = {"global": [], "individual": ["time.individual_steps=true", "gravity.per_cycle=false"],
          "individual_per_cycle": ["time.individual_steps=true", "gravity.per_cycle=true"]}
 
 

@@ -54,7 +54,8 @@ loaded they are copied into ``initial_conditions.parameters`` and validated ther
 Keys the scene does not set are filled from the type (``configure_scene``, before the
 defaults): materials ``target``/``projectile``, ``strength/damage/porosity.enabled``,
 ``gravity.self_gravity: true``, ``gravity.substeps: 4`` (gravity cycles of 4 SPH steps,
-:data:`IMPACT_GRAVITY_SUBSTEPS`; 1 with individual time steps), ``density: continuity``,
+:data:`IMPACT_GRAVITY_SUBSTEPS`) or, with individual time steps, ``gravity.per_cycle: true``
+(the tree once per cycle; benchmarks/individual_steps/README.md), ``density: continuity``,
 and the stop rule: the settling
 criterion (:mod:`sph.settling`) with ``t_min = t_contact + 2 R_t / c`` plus a hard maximum
 ``stop.t_end = t_contact + t_end_crossing_times R_t / c`` (default 40 crossing times,
@@ -239,6 +240,10 @@ def configure_scene(scene: dict) -> None:
     gravity.setdefault("self_gravity", True)
     if not (scene.get("time") or {}).get("individual_steps"):
         gravity.setdefault("substeps", IMPACT_GRAVITY_SUBSTEPS)
+    else:
+        # the same saving with individual steps: the tree at the cycle ends only (1.3-1.4x
+        # faster than per sub-step at the same M_lr on the Fig. 4 solid targets at 1e4)
+        gravity.setdefault("per_cycle", True)
     scene.setdefault("density", "continuity")
     # time scales from the target material
     t_rec, p_rec = _record(scene, "target"), _record(scene, "projectile")
