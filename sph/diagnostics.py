@@ -118,9 +118,13 @@ def check_state(particles, material_names, step: int, time: float, h_min: float,
     v2 = np.einsum("ij,ij->i", particles.velocity, particles.velocity)
     m = particles.mass
     scale = float(np.sum(m * (np.abs(u) + 0.5 * v2)) / m.sum()) if u.size else 0.0
+    tolerance = np.asarray(energy_tolerance, dtype=np.float64)
+    # an unchecked material (tolerance inf) stays unchecked in a state at rest and cold
+    # (scale 0), where inf * 0 would be NaN
+    allowed = (tolerance * scale if scale > 0.0
+               else np.where(np.isinf(tolerance), np.inf, 0.0))
     i, code = _first_bad(particles.position, particles.velocity, particles.density,
-                         u, particles.smoothing_length, h_min, h_max,
-                         np.asarray(energy_tolerance, dtype=np.float64) * scale,
+                         u, particles.smoothing_length, h_min, h_max, allowed,
                          particles.material_id)
     if i >= 0:
         check, quantity = CHECK_NAMES[int(code)]
