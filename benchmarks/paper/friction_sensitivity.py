@@ -38,6 +38,15 @@ VARIANTS = {
     # where the summation underestimates the density), the reason the impact uses continuity
     "Courant 0.3": ["time.courant=0.3"],
     "melt softening off": ["materials.target.melt_energy_u_melt=0"],
+    # material values the paper does not give for target 2 (session 7): melt softening
+    # (eq. 4) from a tenth of basalt's u_melt, and a tenth of the limiting strength Y_M
+    "u_melt / 10": ["materials.target.melt_energy_u_melt=3.4e5"],
+    "Y_M / 10": ["materials.target.limiting_strength_Y_M=3.5e8"],
+    # the von Mises convention sqrt(3 J2) <= Y instead of the paper's sqrt(J2) <= Y, emulated
+    # by dividing the whole yield curve (mu_d, mu_i, Y_M) by sqrt(3)
+    "yield on sqrt(3 J2)": ["materials.target.damaged_friction_mu_d=0.4619",
+                            "materials.target.internal_friction_mu_i=0.4619",
+                            "materials.target.limiting_strength_Y_M=2.021e9"],
 }
 
 
