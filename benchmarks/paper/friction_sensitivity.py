@@ -47,6 +47,9 @@ VARIANTS = {
     "yield on sqrt(3 J2)": ["materials.target.damaged_friction_mu_d=0.4619",
                             "materials.target.internal_friction_mu_i=0.4619",
                             "materials.target.limiting_strength_Y_M=2.021e9"],
+    # a strengthless projectile (the hydro target's body) on the friction target: does the
+    # projectile's own friction keep it from coupling? (the paper does not say)
+    "fluid projectile": ["impact.projectile_material=qstar_target_1"],
 }
 
 
