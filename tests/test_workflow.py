@@ -72,8 +72,8 @@ def test_full_config_dry_run(tmp_path):
                                               ("paper_basalt_lowres", 15),
                                               # 4 types x 3 radii x 2 resolutions x 5 energies
                                               ("paper_fig5", 120),
-                                              # 2 types x 2 radii x 2 resolutions x 5
-                                              ("paper_fig5_1e4", 40)])
+                                              # 3 types x 2 radii x 2 resolutions x 5
+                                              ("paper_fig5_1e4", 60)])
 def test_paper_comparison_configs_dry_run(tmp_path, name, first_pass):
     """The configs of benchmarks/paper/ validate and plan their first pass plus refinement."""
     proc = snakemake(tmp_path, "-n", "--cores", "1", "--configfile",
