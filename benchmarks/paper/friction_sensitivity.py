@@ -2,7 +2,9 @@
 
 The Fig. 4 collision on target type 2 (`friction`) at n_target = 2000, to the settling stop,
 once at the defaults and once per changed setting (friction coefficient, shear modulus,
-artificial viscosity, Balsara switch); each through the three stage CLIs (``fig4.one``).
+artificial viscosity, Balsara switch, set-up and numerical choices, material values the paper
+does not give, the yield convention, the projectile; ``VARIANTS``); each through the three
+stage CLIs (``fig4.one``).
 The friction target converged in N between 1e4 and 3e4 (README section 1), so the
 sensitivities at 2000 indicate which setting could move it by the missing 0.15.
 
