@@ -13,9 +13,9 @@
 #
 # (Run in three parts: types 1-2 at 100 km, then at 10 km, then type 3 at both.)
 # First guesses: factors on LS2012 near the n_target = 2000 Q*_RD of paper_fig5.yaml (hydro
-# 2.9e3 and 8.4e4, friction 7.8e3 and 2.1e5, crushing 2.6e4 and 6.3e5 J/kg at 10 and 100 km); the first pass spans 1.2 dex
-# (0.3 dex apart), enough for the hydro Q*_RD to fall by the factor ~2 that the Fig. 4
-# resolution study suggests.
+# 2.9e3 and 8.4e4, friction 7.8e3 and 2.1e5, crushing 2.6e4 and 6.3e5 J/kg at 10 and 100 km);
+# the first pass spans 1.2 dex (0.3 dex apart), enough for the hydro Q*_RD to fall by the
+# factor ~2 that the Fig. 4 resolution study suggests.
 
 impact:
   speed: 3000.0
