@@ -68,8 +68,13 @@ cycles of global steps, :mod:`sph.gravity.process`)::
     v += (Delta / 2) a_grav(x_end)        after the closing half kicks
 
 The cycle is a fixed interval here (it ends synchronised by construction), so the impulses
-are the trapezoid rule exactly, and no cycle is ever open at an output or a stop. The
-gravity acceleration limit C_a sqrt(h / |a_grav|) caps the cycle.
+are the trapezoid rule exactly. With ``gravity.substeps: k`` > 1 as well, one field serves
+k cycles: the opening impulse is (k Delta_1 / 2) a_grav(x_start), Delta_1 the first
+cycle's length, and the closing one (tau - k Delta_1 / 2) a_grav(x_end) after the k-th
+cycle (tau the k cycles' total), exactly the gravity cycles of global steps with a cycle in
+place of a step; an interval also closes on a cycle that lands on an output or t_end, and a
+run that stops inside one closes it. The gravity acceleration limit
+C_a sqrt(h / |a_grav|) / k caps the cycle.
 """
 from __future__ import annotations
 
@@ -99,10 +104,12 @@ PROCESS_LIMITER = -3
 
 def refusal(scene: dict) -> str | None:
     """Why a scene cannot run with individual steps (None if it can)."""
-    if scene.get("gravity", {}).get("substeps", 1) > 1:
-        return ("scene key gravity.substeps: gravity cycles run with global time steps only; "
-                "with time.individual_steps: true each particle's gravity follows its own "
-                "level (set gravity.substeps: 1)")
+    gravity = scene.get("gravity", {})
+    if gravity.get("substeps", 1) > 1 and not gravity.get("per_cycle", False):
+        return ("scene key gravity.substeps: with time.individual_steps: true, gravity "
+                "shared by k > 1 steps means the tree every k cycles, which needs "
+                "gravity.per_cycle: true (or set gravity.substeps: 1, each particle's "
+                "gravity on its own level)")
     return None
 
 

@@ -82,10 +82,15 @@ def test_a_run_stopped_inside_a_cycle_is_closed(every_step):
     assert abs(row["momentum_error"]) < 1e-5
 
 
-def test_substeps_are_refused_with_individual_steps():
+def test_substeps_with_individual_steps_need_gravity_once_per_cycle():
+    """With individual steps, k > 1 means the tree every k cycles (gravity.per_cycle, the
+    impact's default there); with the field as a rate of each sub-step it is refused."""
     from sph.errors import SceneError
     from sph.scene import load_scene
     with pytest.raises(SceneError, match="gravity.substeps"):
-        load_scene("impact", SETS + ["gravity.substeps=2", "time.individual_steps=true"])
+        load_scene("impact", SETS + ["gravity.substeps=2", "time.individual_steps=true",
+                                     "gravity.per_cycle=false"])
+    scene = load_scene("impact", SETS + ["gravity.substeps=2", "time.individual_steps=true"])
+    assert scene["gravity"]["per_cycle"] and scene["gravity"]["substeps"] == 2
     with pytest.raises(SceneError, match="substeps"):
         load_scene("impact", SETS + ["gravity.substeps=0"])

@@ -235,7 +235,9 @@ def test_gravity_once_per_cycle_agrees_with_gravity_per_sub_step(tmp_path):
     Measured: rms velocity difference 9.6e-5 of the rms speed (bound 1e-3, an order of
     magnitude above: the trapezoid impulses differ from the per-sub-step field by
     O(Delta^2) of the gravity's variation); energy error 1.2e-4 against 0.9e-4 (bound the
-    global step's 1e-3); 38 tree evaluations against 100.
+    global step's 1e-3); 38 tree evaluations against 100. With the tree every 4 cycles
+    (gravity.substeps: 4): rms difference 3.5e-4, energy error 0.9e-4, 11 evaluations
+    (at 8 cycles, not tested: 9.1e-4, 1.4e-4, 6).
     """
     from sph.run import run_scene
     base = ["impact.target_type=hydro", "impact.n_target=300", "impact.target_radius=100000",
@@ -243,7 +245,8 @@ def test_gravity_once_per_cycle_agrees_with_gravity_per_sub_step(tmp_path):
             "stop.t_end=200", "output.snapshots=false"] + INDIVIDUAL
     runs = {}
     for name, extra in (("rate", ["gravity.per_cycle=false"]),
-                        ("cycle", ["gravity.per_cycle=true"])):
+                        ("cycle", ["gravity.per_cycle=true"]),
+                        ("four_cycles", ["gravity.per_cycle=true", "gravity.substeps=4"])):
         out = tmp_path / name
         summary = run_scene(load_scene("impact", base + extra), str(out))
         particles, _ = read_snapshot(str(out / "final.h5"))
@@ -261,6 +264,16 @@ def test_gravity_once_per_cycle_agrees_with_gravity_per_sub_step(tmp_path):
     # one evaluation per cycle (and one at t = 0), fewer than one per sub-step
     assert gravity["evaluations"] == cycle["steps"] + 1
     assert gravity["evaluations"] < 0.5 * rate["self_gravity"]["evaluations"]
+    # the tree every 4 cycles (gravity.substeps: 4): same bounds; one evaluation per
+    # interval of 4 cycles, plus t = 0 and an interval closed early on landing at t_end
+    four, v_four = runs["four_cycles"]
+    assert four["t_end"] == 200.0
+    assert np.sqrt(np.mean(np.sum((v_four - v_rate) ** 2, axis=1))) < 1e-3 * rms
+    assert abs(four["energy_error"]) < 1e-3
+    assert four["momentum_error"] < 2e-3
+    g4 = four["self_gravity"]
+    assert g4["cycles"] == -(-four["steps"] // 4)
+    assert g4["evaluations"] == g4["cycles"] + 1
 
 
 def test_gravity_per_cycle_needs_individual_steps():
@@ -275,21 +288,22 @@ def _fields(path):
     return out
 
 
-@pytest.mark.parametrize("target_type, gravity", [("hydro", "false"),
-                                                  ("friction_crushing_cohesion", "false"),
-                                                  ("friction", "true")])
-def test_resume_is_bitwise_with_individual_steps(tmp_path, target_type, gravity):
+@pytest.mark.parametrize("target_type, gravity, substeps",
+                         [("hydro", "false", 1), ("friction_crushing_cohesion", "false", 1),
+                          ("friction", "true", 1), ("hydro", "true", 4)])
+def test_resume_is_bitwise_with_individual_steps(tmp_path, target_type, gravity, substeps):
     """An impact with self-gravity on individual steps -- the hydro target (continuity
     density, the fluid scheme) and target 4 (the solid scheme with damage and porosity) --
     killed after a checkpoint and resumed: the end state is the same bit for bit
     (checkpoints fall between cycles, where every particle is synchronised; the levels and
     particle steps are registered arrays); with gravity once per cycle too (no cycle is
-    open between cycles)."""
+    open between cycles), and with the tree every 4 cycles, where the checkpoints (every 5
+    cycles) fall inside an open gravity interval."""
     from sph.cli import main
     from sph.run import run_scene
     from sph.scene import scene_to_yaml
     sets = [f"impact.target_type={target_type}", "impact.n_target=300",
-            f"gravity.per_cycle={gravity}",
+            f"gravity.per_cycle={gravity}", f"gravity.substeps={substeps}",
             "impact.projectile_radius=3000", "impact.angle_deg=30",
             "output.checkpoint_interval_steps=5", "output.diagnostics_interval_steps=5",
             "stop.settle.window=0.5", "stop.settle.t_min=0.5",

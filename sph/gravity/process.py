@@ -114,6 +114,7 @@ class SelfGravity:
         self.steps_left = 0          # SPH steps until the cycle closes (0: no open cycle)
         self.due = True
         self.cycles = 0
+        self._closing = True         # individual steps: the cycle under way ends an interval
 
     def _solver(self, sim) -> GravitySolver:
         if self.solver is None:
@@ -214,22 +215,36 @@ class SelfGravity:
         self._close(sim)
         self.due = True
 
-    # -- gravity once per cycle of individual time steps (per_cycle) ---------------------
+    # -- gravity once per k cycles of individual time steps (per_cycle) ----------------
     def open_individual_cycle(self, sim, cycle: float) -> None:
-        """Start of a cycle of individual steps, every particle synchronised: the opening
-        impulse (cycle / 2) a_grav(x_start), the field of the last cycle's end."""
-        self._kick(sim, 0.5 * cycle)
+        """Start of a cycle of individual steps, every particle synchronised. With k =
+        ``substeps`` cycles per gravity interval this opens an interval when none is open:
+        the opening impulse (Delta_open / 2) a_grav(x_start), Delta_open = k cycle (no
+        longer than to the run loop's landing time), the field of the last interval's end.
+        A cycle of individual steps is, seen from outside, one synchronised step, so this
+        is the gravity cycle of global steps (begin_step) with cycles in place of steps."""
+        landing = getattr(sim, "landing_time", np.inf)
+        if self.steps_left == 0:
+            self.cycle_length = min(self.substeps * cycle, max(landing - sim.time, cycle))
+            self.cycle_elapsed = 0.0
+            self.steps_left = self.substeps
+            self._kick(sim, 0.5 * self.cycle_length)
+        self._closing = (self.steps_left == 1
+                         or sim.time + cycle >= landing * (1.0 - 1e-12))
         self.due = False
 
     def renew_at_cycle_end(self) -> None:
         """The next rate evaluation is the cycle's last (all particles active): renew the
-        field there, at the cycle's end positions."""
-        self.due = True
+        field there, at the cycle's end positions, if this cycle closes the interval."""
+        self.due = self._closing
 
     def close_individual_cycle(self, sim, cycle: float) -> None:
-        """End of the cycle: the closing impulse (cycle / 2) a_grav(x_end)."""
-        self._kick(sim, 0.5 * cycle)
-        self.cycles += 1
+        """End of a cycle: count it; at the interval's last, the closing impulse
+        (tau - Delta_open / 2) a_grav(x_end) (cycle / 2 when k = 1)."""
+        self.cycle_elapsed += cycle
+        self.steps_left -= 1
+        if self._closing:
+            self._close(sim)
 
     def time_step(self, sim):
         """Gravity's acceleration limit on the cycle, dt <= C_a sqrt(h / |a_grav|) / k
