@@ -179,8 +179,10 @@ def limit_level_contrast(active, starts_now, tick, max_difference, level, tick_b
         finest = level[i]
         for k in range(neighbour_count[i]):
             j = neighbours[i, k]
-            if _within_support(position, smoothing_length, i, j, support):
-                finest = max(finest, level[j])
+            # the integer test first: the distance only matters for a finer neighbour
+            if level[j] > finest and _within_support(position, smoothing_length, i, j,
+                                                     support):
+                finest = level[j]
         if _raise_level(i, finest - max_difference, tick, starts_now, level, tick_begin,
                         new_length):
             raises += 1

@@ -219,12 +219,14 @@ def _first_cell_at_or_after(key, local_key, lv, c_begin, c_end, cell_key, level_
 def _fill_neighbours(position, smoothing_length, dim, order, cell_key, cell_start,
                      level_cell_offset, level_size, level_hmax, level_extent, lo,
                      level_key_base, level_dense_offset, dense_first_cell, reach_factor,
-                     neighbours, neighbour_count):
+                     neighbours, neighbour_count, wanted):
     """Loop over occupied cells in parallel (CELLS_PER_TASK cells a task); the particles of
     one cell share their candidate rows (found once per cell from the cell's bounding box),
     and the candidates are read from a copy of (x, y, z, reach) in cell order, so the inner
     loop streams memory. A pair is listed when r_ij < reach_factor * (h_i + h_j) (the
-    support, times 1 + skin for lists that are reused over several steps)."""
+    support, times 1 + skin for lists that are reused over several steps). ``wanted``: an
+    empty array fills every list; else a flag per particle, and only the flagged particles'
+    lists are filled (cells without one are skipped: the grid repair)."""
     n = position.shape[0]
     # the last column is a spare slot: once a particle's list is full, the candidates still
     # to be tested are written there, never over a neighbour (the caller then grows it)
@@ -239,6 +241,7 @@ def _fill_neighbours(position, smoothing_length, dim, order, cell_key, cell_star
         xyzh[p, 2] = position[j, 2]
         # pre-multiplied: the pair test is r^2 < (reach_i + reach_j)^2
         xyzh[p, 3] = reach_factor * smoothing_length[j]
+    everybody = wanted.shape[0] == 0
     n_tasks = (n_cells + CELLS_PER_TASK - 1) // CELLS_PER_TASK
     for task in prange(n_tasks):
         max_runs = 64
@@ -246,6 +249,12 @@ def _fill_neighbours(position, smoothing_length, dim, order, cell_key, cell_star
         for c in range(task * CELLS_PER_TASK, min((task + 1) * CELLS_PER_TASK, n_cells)):
             p_begin = cell_start[c]
             p_end = cell_start[c + 1]
+            if not everybody:
+                needed = False
+                for p in range(p_begin, p_end):
+                    needed |= wanted[order[p]]
+                if not needed:
+                    continue
             bx0 = xyzh[p_begin, 0]
             by0 = xyzh[p_begin, 1]
             bz0 = xyzh[p_begin, 2]
@@ -339,6 +348,8 @@ def _fill_neighbours(position, smoothing_length, dim, order, cell_key, cell_star
                             n_runs += 1
             for p in range(p_begin, p_end):
                 i = order[p]
+                if not everybody and not wanted[i]:
+                    continue
                 xi = xyzh[p, 0]
                 yi = xyzh[p, 1]
                 zi = xyzh[p, 2]
@@ -359,10 +370,13 @@ def _fill_neighbours(position, smoothing_length, dim, order, cell_key, cell_star
                 neighbour_count[i] = count
 
 
-#: Largest number of particles whose lists are *repaired* in place when they leave their
-#: skin (:meth:`NeighbourList.update`); more than that and every list is rebuilt. A repair
-#: costs about ``MAX_REPAIRED N`` distance checks, a full build ~100 N plus the cell sort.
-MAX_REPAIRED = 256
+#: Largest fraction of the particles whose lists are *repaired* when they leave their skin
+#: (:meth:`NeighbourList.update`); more than that and every list is rebuilt. A repair costs
+#: the cell sort of all N records plus the lists of the repaired particles and of their
+#: neighbours, a full build the sort plus all N lists (measured in benchmarks/core).
+MAX_REPAIRED_FRACTION = 0.25
+#: ``wanted`` argument of :func:`_fill_neighbours` that fills every list (a full build)
+EVERY_LIST = np.zeros(0, dtype=np.bool_)
 
 
 @njit(cache=True, parallel=True)
@@ -389,84 +403,19 @@ def _skin_violations(position, smoothing_length, position_at_build, reach_at_bui
     return bad
 
 
-@njit(cache=True, parallel=True)
-def _repaired_rows(repaired, position_at_build, reach_at_build, rows, row_count):
-    """New lists of the particles ``repaired`` (their records already updated): every j with
-    ``|x_b - x_j| < reach_b + reach_j`` over all j (records), by brute force. Each task
-    writes only its own row of ``rows``; counts beyond the row width are still counted."""
-    n = position_at_build.shape[0]
-    width = rows.shape[1]
-    for k in prange(repaired.shape[0]):
-        b = repaired[k]
-        xb = position_at_build[b, 0]
-        yb = position_at_build[b, 1]
-        zb = position_at_build[b, 2]
-        rb = reach_at_build[b]
-        c = 0
-        for j in range(n):
-            dx = xb - position_at_build[j, 0]
-            dy = yb - position_at_build[j, 1]
-            dz = zb - position_at_build[j, 2]
-            r = rb + reach_at_build[j]
-            if dx * dx + dy * dy + dz * dz < r * r and j != b:
-                if c < width:
-                    rows[k, c] = j
-                c += 1
-        row_count[k] = c
-
-
 @njit(cache=True)
-def _longest_after_repair(repaired, rows, row_count, neighbours, neighbour_count):
-    """The longest list that :func:`_install_repaired` would leave (an upper bound: a
-    repaired j may be counted as needing b although its new list holds it). No writes."""
-    longest = 0
-    for k in range(repaired.shape[0]):
-        longest = max(longest, row_count[k])
-    extra = np.zeros(neighbour_count.shape[0], dtype=np.int64)
+def _halo(repaired, is_repaired, neighbours, neighbour_count):
+    """Flags of the particles in the (new) lists of the ``repaired`` ones that were not
+    repaired themselves: the lists that may now lack a repaired particle. Serial: it flags
+    other particles."""
+    halo = np.zeros(is_repaired.shape[0], dtype=np.bool_)
     for k in range(repaired.shape[0]):
         b = repaired[k]
-        for m in range(row_count[k]):
-            j = rows[k, m]
-            held = False
-            for q in range(neighbour_count[j]):
-                if neighbours[j, q] == b:
-                    held = True
-                    break
-            if not held:
-                extra[j] += 1
-                longest = max(longest, neighbour_count[j] + extra[j])
-    return longest
-
-
-@njit(cache=True)
-def _install_repaired(repaired, rows, row_count, neighbours, neighbour_count, capacity):
-    """Write the repaired lists and add each repaired particle b to the list of every j in
-    its new list that does not hold it yet (so the lists stay symmetric supersets, without
-    duplicates). Serial: it writes into other particles' rows. Returns -1, or the index of a
-    list that would exceed ``capacity`` (the caller then rebuilds everything)."""
-    for k in range(repaired.shape[0]):
-        if row_count[k] > capacity:
-            return repaired[k]
-        b = repaired[k]
-        for m in range(row_count[k]):
-            neighbours[b, m] = rows[k, m]
-        neighbour_count[b] = row_count[k]
-    for k in range(repaired.shape[0]):
-        b = repaired[k]
-        for m in range(row_count[k]):
-            j = rows[k, m]
-            cj = neighbour_count[j]
-            held = False
-            for q in range(cj):
-                if neighbours[j, q] == b:
-                    held = True
-                    break
-            if not held:
-                if cj >= capacity:
-                    return j
-                neighbours[j, cj] = b
-                neighbour_count[j] = cj + 1
-    return -1
+        for m in range(neighbour_count[b]):
+            j = neighbours[b, m]
+            if not is_repaired[j]:
+                halo[j] = True
+    return halo
 
 
 class NeighbourList:
@@ -479,14 +428,18 @@ class NeighbourList:
     (:func:`_skin_violations`), so a list is reused over many steps of a slow flow; with
     ``skin = 0`` it is rebuilt every step.
 
-    When only a few particles (at most :data:`MAX_REPAIRED`) have left their skin -- the
-    usual case: an impactor, a free surface, a spalling layer -- their lists are *repaired*
-    instead of rebuilding all N: each gets a new record (position, reach) and a new list
-    by brute force against every particle's record, and is added to the lists of its new
-    neighbours that lack it (:func:`_repaired_rows`, :func:`_install_repaired`). Invariant
-    kept by both builds and repairs: if ``|x_i,rec - x_j,rec| < reach_i + reach_j`` then
-    j is in i's list and i in j's, once. Reordering the particles (spatial re-sorting)
-    invalidates the lists (:meth:`invalidate`).
+    When only some particles (at most :data:`MAX_REPAIRED_FRACTION` of them) have left
+    their skin -- the usual case: an impactor, a shocked region, a free surface, a spalling
+    layer -- their lists are *repaired* instead of rebuilding all N: each gets a new record
+    (position, reach) and a new list, searched on a cell grid of every particle's record;
+    then the lists of their new neighbours (the halo, :func:`_halo`) are searched afresh
+    too, so those that lacked a repaired particle now hold it. Both are gather passes
+    (:func:`_fill_neighbours` with its ``wanted`` flags), parallel, each writing only its
+    own particle's list. Invariant kept by builds and repairs: if
+    ``|x_i,rec - x_j,rec| < reach_i + reach_j`` then j is in i's list and i in j's, once
+    (a list not searched again may keep a particle that has since moved away: the lists
+    are supersets, which the SPH loops filter by distance). Reordering the particles
+    (spatial re-sorting) invalidates the lists (:meth:`invalidate`).
     """
 
     def __init__(self, n: int, capacity: int = 64, max_neighbours: int = DEFAULT_MAX_NEIGHBOURS,
@@ -503,6 +456,7 @@ class NeighbourList:
         self.builds = 0
         self.repairs = 0
         self._valid = False
+        self._dim = 3                    # of the last build; repairs search in it too
         self._position_at_build = np.empty((0, 3))
         self._reach_at_build = np.empty(0)
         self._violates = np.zeros(0, dtype=np.bool_)
@@ -525,7 +479,7 @@ class NeighbourList:
                                    self._reach_at_build, 0.5 * SUPPORT, self._violates)
             if bad == 0:
                 return False
-            if bad <= MAX_REPAIRED:
+            if bad <= MAX_REPAIRED_FRACTION * n:
                 which = np.flatnonzero(self._violates)
                 if self._repair(which, position[which], smoothing_length[which]):
                     return True
@@ -534,32 +488,27 @@ class NeighbourList:
 
     def _repair(self, which: np.ndarray, position: np.ndarray, smoothing_length: np.ndarray
                 ) -> bool:
-        """New records and lists for the particles ``which`` (class docstring); False if a
-        list would overflow its capacity (then the caller rebuilds all)."""
+        """New records and lists for the particles ``which``, new lists for their halo
+        (class docstring); False if a list would overflow its capacity (then the caller
+        rebuilds all, which widens the lists)."""
         which = np.ascontiguousarray(which, dtype=np.int64)
         self._position_at_build[which] = position
         self._reach_at_build[which] = 0.5 * SUPPORT * (1.0 + self.skin) * smoothing_length
-        limit = int(self.max_neighbours * (1.0 + self.skin) ** 3)
-        width = min(limit, 2 * self.capacity) + 1
-        rows = np.empty((which.size, width), dtype=np.int32)
-        row_count = np.zeros(which.size, dtype=np.int64)
-        _repaired_rows(which, self._position_at_build, self._reach_at_build, rows, row_count)
-        if row_count.size and int(row_count.max()) >= width:
+        records, reach = self._position_at_build, self._reach_at_build
+        # the cell list of the records, with each record's reach in place of h and a reach
+        # factor of 1: its pair test is then exactly |x_i,rec - x_j,rec| < reach_i + reach_j
+        cells = build_cells(records, reach, self._dim)
+        is_repaired = np.zeros(reach.shape[0], dtype=np.bool_)
+        is_repaired[which] = True
+        _fill_neighbours(records, reach, self._dim, *cells, 1.0, self.neighbours,
+                         self.neighbour_count, is_repaired)
+        if which.size and int(self.neighbour_count[which].max()) > self.capacity:
             self._valid = False
             return False
-        longest = _longest_after_repair(which, rows, row_count, self.neighbours,
-                                        self.neighbour_count)
-        if longest > self.capacity:
-            # widen the lists in place (a copy, far cheaper than a rebuild)
-            if longest > limit:
-                self._valid = False
-                return False
-            self.capacity = min(limit, int(longest * 1.25) + 8)
-            wider = np.empty((self.neighbours.shape[0], self.capacity + 1), dtype=np.int32)
-            wider[:, :self.neighbours.shape[1]] = self.neighbours
-            self.neighbours = wider
-        if _install_repaired(which, rows, row_count, self.neighbours, self.neighbour_count,
-                             self.capacity) >= 0:
+        halo = _halo(which, is_repaired, self.neighbours, self.neighbour_count)
+        _fill_neighbours(records, reach, self._dim, *cells, 1.0, self.neighbours,
+                         self.neighbour_count, halo)
+        if halo.any() and int(self.neighbour_count[halo].max()) > self.capacity:
             self._valid = False
             return False
         self.repairs += 1
@@ -572,6 +521,7 @@ class NeighbourList:
         if self.neighbours.shape[0] != n:
             self.neighbours = np.empty((n, self.capacity + 1), dtype=np.int32)
             self.neighbour_count = np.zeros(n, dtype=np.int64)
+        self._dim = int(dim)
         cells = build_cells(position, smoothing_length, dim)
         self.order = cells[0]
         reach_factor = 0.5 * SUPPORT * (1.0 + self.skin)
@@ -580,7 +530,7 @@ class NeighbourList:
         limit = int(self.max_neighbours * (1.0 + self.skin) ** 3)
         while True:
             _fill_neighbours(position, smoothing_length, dim, *cells, reach_factor,
-                             self.neighbours, self.neighbour_count)
+                             self.neighbours, self.neighbour_count, EVERY_LIST)
             most = int(self.neighbour_count.max()) if n else 0
             if most <= self.capacity:
                 break

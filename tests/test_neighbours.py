@@ -128,8 +128,9 @@ def _check_lists(nl, pos, h):
 def test_skin_repair_of_a_few_particles_keeps_every_pair():
     # a few particles jump beyond their skin (an impactor, a free surface): their lists are
     # repaired in place (no full build) and the lists still hold every pair inside the
-    # support, without duplicates; many jumpers (> MAX_REPAIRED) trigger a full build
-    from sph.neighbours import MAX_REPAIRED
+    # support, without duplicates; many jumpers (> MAX_REPAIRED_FRACTION of all) trigger a
+    # full build
+    from sph.neighbours import MAX_REPAIRED_FRACTION
     pos, h = _random_state(3, 1200, seed=3)
     skin = 0.2
     nl = NeighbourList(pos.shape[0], skin=skin)
@@ -146,7 +147,8 @@ def test_skin_repair_of_a_few_particles_keeps_every_pair():
         assert nl.update(pos, h, 3) is True
         assert (nl.builds, nl.repairs) == (builds, repairs + 1), f"step {step}"
         _check_lists(nl, pos, h)
-    many = rng.choice(pos.shape[0], size=MAX_REPAIRED + 1, replace=False)
+    many = rng.choice(pos.shape[0], size=int(MAX_REPAIRED_FRACTION * pos.shape[0]) + 1,
+                      replace=False)
     pos[many, 0] += 2.0 * allowance[many]
     builds = nl.builds
     assert nl.update(pos, h, 3) is True and nl.builds == builds + 1

@@ -8,7 +8,7 @@ with the neighbour lists rebuilt every step (skin 0) and with the default Verlet
 "pairs" are the pairs inside the support (skin candidates are not counted). The lattice is
 a free block, so its surface expands: a few surface particles leave their skin about every
 other step, and their lists are repaired (a full rebuild only when more than
-``sph.neighbours.MAX_REPAIRED`` do).
+``sph.neighbours.MAX_REPAIRED_FRACTION`` of the particles do).
 The best (and the median) of ``--repeats`` fresh processes is kept; the repeats go
 round-robin over the configurations, so that the speed swings of the virtual machine
 (identical steps vary by up to 1.7x here) fall on every configuration alike.
