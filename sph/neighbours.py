@@ -511,6 +511,8 @@ class NeighbourList:
         if halo.any() and int(self.neighbour_count[halo].max()) > self.capacity:
             self._valid = False
             return False
+        # the records' cell order serves the next spatial re-sort as well as a build's would
+        self.order = cells[0]
         self.repairs += 1
         self._repair_log.append((which, np.array(position, dtype=np.float64),
                                  np.array(smoothing_length, dtype=np.float64)))

@@ -155,6 +155,28 @@ def test_skin_repair_of_a_few_particles_keeps_every_pair():
     _check_lists(nl, pos, h)
 
 
+@pytest.mark.parametrize("dim", [1, 2, 3])
+def test_skin_repair_of_a_compact_region_keeps_every_pair(dim):
+    # a fifth of the particles -- the slab nearest x = 1, as a shocked region or an impactor
+    # -- moves past its skin and grows h: the repair searches their lists and those of their
+    # halo afresh (no full build); every pair inside the support is then listed both ways,
+    # without duplicates, in 1, 2 and 3 dimensions, over three successive repairs
+    pos, h = _random_state(dim, 1500, seed=11 + dim)
+    skin = 0.1
+    nl = NeighbourList(pos.shape[0], skin=skin)
+    nl.update(pos, h, dim)
+    region = np.argsort(pos[:, 0])[-300:]
+    for step in range(3):
+        pos = pos.copy()
+        pos[region, 0] += 1.5 * skin * 0.5 * SUPPORT * h[region]
+        h = h.copy()
+        h[region[::3]] *= 1.0 + 0.5 * skin
+        builds, repairs = nl.builds, nl.repairs
+        assert nl.update(pos, h, dim) is True
+        assert (nl.builds, nl.repairs) == (builds, repairs + 1), f"step {step}"
+        _check_lists(nl, pos, h)
+
+
 def test_skin_repairs_replay_exactly_from_a_checkpoint():
     # the checkpoint holds the last full build's input and every repair since; replaying
     # them gives the identical lists (same entries in the same order), as a bitwise resume

@@ -13,10 +13,15 @@ OpenSPH's numbers are those of issue 13 (commit f3033faf, -O3 -march=native, sam
 idle 2-core machine, not in this run, so the model-time ratios are indicative only.
 
     python benchmarks/impact/bench_threads.py [--threads 1 2] [--substeps 1 4]
+                                              [--individual 4]
                                               [-o benchmarks/impact/threads.json]
 
 ``--substeps``: the self-gravity runs once per value of gravity.substeps (gravity cycles,
-sph.gravity.process); 1 is gravity every step.
+sph.gravity.process); 1 is gravity every step. ``--individual K ...``: self-gravity runs
+with individual time steps as well (``time.individual_steps: true``, the tree every K
+cycles: ``gravity.per_cycle: true``, ``gravity.substeps: K``); there ``stop.max_steps``
+counts cycles, so these rows reach further in model time, which is what they are compared
+by (model time per wall second).
 """
 from __future__ import annotations
 
@@ -44,11 +49,15 @@ OPENSPH = {"n": 10755, "steps": 400, "t_reached": 21.0,
 
 
 
-def impact(threads: int, gravity: bool, work: Path, substeps: int = 1) -> dict:
-    out = work / f"impact_t{threads}_g{int(gravity)}_k{substeps}"
+def impact(threads: int, gravity: bool, work: Path, substeps: int = 1,
+           individual: bool = False) -> dict:
+    out = work / f"impact_t{threads}_g{int(gravity)}_k{substeps}_i{int(individual)}"
     cmd = [sys.executable, "-m", "sph.cli", "run", "impact", "-o", str(out), "--overwrite"]
-    for s in SETS + [f"gravity.self_gravity={'true' if gravity else 'false'}",
-                     f"gravity.substeps={substeps}"]:
+    sets = SETS + [f"gravity.self_gravity={'true' if gravity else 'false'}",
+                   f"gravity.substeps={substeps}"]
+    if individual:
+        sets += ["time.individual_steps=true", "gravity.per_cycle=true"]
+    for s in sets:
         cmd += ["--set", s]
     env = dict(os.environ, NUMBA_NUM_THREADS=str(threads))
     subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL, env=env, cwd=ROOT)
@@ -57,6 +66,7 @@ def impact(threads: int, gravity: bool, work: Path, substeps: int = 1) -> dict:
     osph_rate = OPENSPH[(threads, gravity)]
     osph_wall = OPENSPH["n"] * OPENSPH["steps"] / osph_rate
     row = {"threads": threads, "self_gravity": gravity, "gravity_substeps": substeps,
+           "individual_steps": individual,
            "n_particles": s["n_particles"],
            "steps": s["steps"], "t_reached": s["t_end"], "wall_time_s": wall,
            "sph_seconds": s.get("sph_seconds"), "process_seconds": s.get("process_seconds"),
@@ -95,23 +105,29 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--threads", type=int, nargs="+", default=[1, 2])
     ap.add_argument("--substeps", type=int, nargs="+", default=[1, 4])
+    ap.add_argument("--individual", type=int, nargs="*", default=[],
+                    help="gravity.substeps values of individual-step runs (cycles per tree)")
     ap.add_argument("-o", "--output", default=str(ROOT / "benchmarks/impact/threads.json"))
     args = ap.parse_args(argv)
     rows = []
     with tempfile.TemporaryDirectory() as d:
-        configs = [(False, 1)] + [(True, k) for k in args.substeps]
-        for gravity, k in configs:
+        configs = ([(False, 1, False)] + [(True, k, False) for k in args.substeps]
+                   + [(True, k, True) for k in args.individual])
+        for gravity, k, individual in configs:
             for t in args.threads:
-                rows.append(impact(t, gravity, Path(d), k))
+                rows.append(impact(t, gravity, Path(d), k, individual))
                 print(json.dumps({k: rows[-1][k] for k in (
-                    "threads", "self_gravity", "gravity_substeps", "wall_time_s", "t_reached",
-                    "particle_steps_per_s", "model_time_ratio_vs_openSPH")}), flush=True)
+                    "threads", "self_gravity", "gravity_substeps", "individual_steps",
+                    "wall_time_s", "t_reached", "particle_steps_per_s",
+                    "model_time_ratio_vs_openSPH")}), flush=True)
     speedup = {}
-    for gravity, k in configs:
+    for gravity, k, individual in configs:
         by_t = {r["threads"]: r for r in rows
-                if r["self_gravity"] == gravity and r["gravity_substeps"] == k}
+                if (r["self_gravity"], r["gravity_substeps"], r["individual_steps"])
+                == (gravity, k, individual)}
         if 1 in by_t and 2 in by_t:
             name = f"self_gravity_substeps_{k}" if gravity else "no_gravity"
+            name += "_individual_steps" if individual else ""
             speedup[name] = by_t[1]["wall_time_s"] / by_t[2]["wall_time_s"]
     result = {"benchmark": "issue-13 impact, 400 steps, 1 and 2 threads, beside the solid lattice",
               "units": "SI", "machine": {"lscpu_model_name": _cpu_model(), "nproc": os.cpu_count(),
