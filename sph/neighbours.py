@@ -375,6 +375,12 @@ def _fill_neighbours(position, smoothing_length, dim, order, cell_key, cell_star
 #: the cell sort of all N records plus the lists of the repaired particles and of their
 #: neighbours, a full build the sort plus all N lists (measured in benchmarks/core).
 MAX_REPAIRED_FRACTION = 0.25
+#: Most lists the repairs since the last full build may renew in all, per particle: past
+#: that the next repair is a full build. The checkpoint replays the repairs from their log
+#: (:meth:`NeighbourList.checkpoint_state`), so this bounds the log to ~40 bytes per
+#: particle (a 1e6 impact's log reached 17 N entries, 0.7 GB, without it), for one extra
+#: build per N repaired lists.
+MAX_REPAIR_LOG = 1.0
 #: ``wanted`` argument of :func:`_fill_neighbours` that fills every list (a full build)
 EVERY_LIST = np.zeros(0, dtype=np.bool_)
 
@@ -479,7 +485,8 @@ class NeighbourList:
                                    self._reach_at_build, 0.5 * SUPPORT, self._violates)
             if bad == 0:
                 return False
-            if bad <= MAX_REPAIRED_FRACTION * n:
+            logged = sum(w.size for w, _, _ in self._repair_log)
+            if bad <= MAX_REPAIRED_FRACTION * n and logged + bad <= MAX_REPAIR_LOG * n:
                 which = np.flatnonzero(self._violates)
                 if self._repair(which, position[which], smoothing_length[which]):
                     return True

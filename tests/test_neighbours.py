@@ -177,6 +177,25 @@ def test_skin_repair_of_a_compact_region_keeps_every_pair(dim):
         _check_lists(nl, pos, h)
 
 
+def test_repair_log_is_bounded_by_a_full_build():
+    # repairs are logged for the checkpoint's replay; once they have renewed
+    # MAX_REPAIR_LOG * N lists since the last build, the next update rebuilds all, so the
+    # checkpoint's log stays within ~N entries however long the lists live
+    from sph.neighbours import MAX_REPAIR_LOG, MAX_REPAIRED_FRACTION
+    pos, h = _random_state(3, 1000, seed=5)
+    nl = NeighbourList(pos.shape[0], skin=0.1)
+    nl.update(pos, h, 3)
+    region = np.argsort(pos[:, 0])[-int(0.8 * MAX_REPAIRED_FRACTION * 1000):]
+    for _ in range(12):
+        pos = pos.copy()
+        pos[region, 1] += 0.2 * 0.5 * SUPPORT * h[region]
+        nl.update(pos, h, 3)
+        logged = nl.checkpoint_state().get("repair_index", np.empty(0)).size
+        assert logged <= MAX_REPAIR_LOG * 1000
+        _check_lists(nl, pos, h)
+    assert nl.builds >= 3 and nl.repairs >= 8
+
+
 def test_skin_repairs_replay_exactly_from_a_checkpoint():
     # the checkpoint holds the last full build's input and every repair since; replaying
     # them gives the identical lists (same entries in the same order), as a bitwise resume
