@@ -5,8 +5,8 @@ A body of N particles (a lattice ball with 1 % jitter, h = 1.3 spacings) gets li
 the default skin 0.1; then a fraction f of the particles is moved by twice its skin
 allowance, either a compact cap of the ball (an impactor, a shocked region: the particles
 nearest one pole) or scattered at random (the worst case: every repaired particle has a
-halo of its own), and ``NeighbourList.update`` repairs; the same state is then rebuilt
-from scratch. Each timing is the best of ``--repeats``; kernels are warmed first.
+halo of its own), and ``NeighbourList.update`` repairs (the threshold lifted for the
+measurement); the same state is then rebuilt from scratch. Each timing is the best of ``--repeats``; kernels are warmed first.
 
     NUMBA_NUM_THREADS=2 python benchmarks/core/bench_repair.py [--n 100000]
         [--fractions 0.01 0.05 0.1 0.25 0.5] [-o benchmarks/core/repair.json]
@@ -24,6 +24,7 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))   # benchmarks/: bench_machine
 from bench_machine import machine_record  # noqa: E402
 
+from sph import neighbours  # noqa: E402
 from sph.kernels import SUPPORT  # noqa: E402
 from sph.neighbours import DEFAULT_NEIGHBOUR_SKIN, NeighbourList  # noqa: E402
 
@@ -88,6 +89,8 @@ def main(argv=None) -> int:
     ap.add_argument("--repeats", type=int, default=3)
     ap.add_argument("-o", "--output", default="benchmarks/core/repair.json")
     args = ap.parse_args(argv)
+    # measure the repair beyond the threshold too: that is what the threshold is chosen by
+    neighbours.MAX_REPAIRED_FRACTION = 1.0
     measure(2000, 0.1, "compact", 1)                 # warm the kernels
     rows = []
     for layout in ("compact", "scattered"):
@@ -96,6 +99,7 @@ def main(argv=None) -> int:
             print(json.dumps(rows[-1]), flush=True)
     Path(args.output).write_text(json.dumps({
         "benchmark": "neighbour-list repair vs full build (sph.neighbours)", "units": "SI",
+        "note": "MAX_REPAIRED_FRACTION set to 1 for the measurement, so every row repairs",
         "machine": machine_record(), "numba_threads": numba.get_num_threads(),
         "date_utc": time.strftime("%Y-%m-%dT%H:%MZ", time.gmtime()), "rows": rows}, indent=1))
     return 0

@@ -19,9 +19,9 @@ idle 2-core machine, not in this run, so the model-time ratios are indicative on
 ``--substeps``: the self-gravity runs once per value of gravity.substeps (gravity cycles,
 sph.gravity.process); 1 is gravity every step. ``--individual K ...``: self-gravity runs
 with individual time steps as well (``time.individual_steps: true``, the tree every K
-cycles: ``gravity.per_cycle: true``, ``gravity.substeps: K``); there ``stop.max_steps``
-counts cycles, so these rows reach further in model time, which is what they are compared
-by (model time per wall second).
+cycles: ``gravity.per_cycle: true``, ``gravity.substeps: K``), run to the model time the
+400 global steps reach (``stop.t_end``, INDIVIDUAL_T_END), so that every row covers the
+same part of the collision.
 """
 from __future__ import annotations
 
@@ -42,6 +42,8 @@ SETS = ["impact.target_type=basalt_intact", "impact.projectile_radius=2000",
         "impact.speed=5000", "impact.angle_deg=45", "impact.n_target=10000",
         "stop.max_steps=400", "output.snapshots=false", "output.xdmf=false",
         "stop.settle.enabled=false"]
+#: model time of the individual-step rows: what 400 global steps reach at Courant 0.6
+INDIVIDUAL_T_END = 17.25
 # issue 13, OpenSPH f3033faf: particle-steps/s; 400 steps of 10,755 particles reach 21.0 s
 OPENSPH = {"n": 10755, "steps": 400, "t_reached": 21.0,
            (1, False): 1.54e5, (1, True): 3.39e4, (2, False): 2.84e5, (2, True): 6.11e4}
@@ -56,7 +58,9 @@ def impact(threads: int, gravity: bool, work: Path, substeps: int = 1,
     sets = SETS + [f"gravity.self_gravity={'true' if gravity else 'false'}",
                    f"gravity.substeps={substeps}"]
     if individual:
-        sets += ["time.individual_steps=true", "gravity.per_cycle=true"]
+        sets = [x for x in sets if not x.startswith("stop.max_steps")]
+        sets += ["time.individual_steps=true", "gravity.per_cycle=true",
+                 f"stop.t_end={INDIVIDUAL_T_END}"]
     for s in sets:
         cmd += ["--set", s]
     env = dict(os.environ, NUMBA_NUM_THREADS=str(threads))
