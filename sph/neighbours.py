@@ -373,7 +373,8 @@ def _fill_neighbours(position, smoothing_length, dim, order, cell_key, cell_star
 #: Largest fraction of the particles whose lists are *repaired* when they leave their skin
 #: (:meth:`NeighbourList.update`); more than that and every list is rebuilt. A repair costs
 #: the cell sort of all N records plus the lists of the repaired particles and of their
-#: neighbours, a full build the sort plus all N lists (measured in benchmarks/core).
+#: neighbours, a full build the sort plus all N lists: a compact region of a quarter of the
+#: particles repairs in 0.75 of a build (benchmarks/core/bench_repair.py, repair.json).
 MAX_REPAIRED_FRACTION = 0.25
 #: Most lists the repairs since the last full build may renew in all, per particle: past
 #: that the next repair is a full build. The checkpoint replays the repairs from their log

@@ -51,34 +51,23 @@ def measure(n: int, fraction: float, layout: str, repeats: int) -> dict:
         moved = rng.choice(n, size=k, replace=False)
     new = pos.copy()
     new[moved, 0] += 2.0 * allowance[moved]
-    state = {}
 
-    def repair():
+    def update_time(full_build: bool):
         nl = NeighbourList(n, skin=skin)
         nl.update(pos, h, 3)
         start = time.perf_counter()
-        nl.update(new, h, 3)
-        state["t"] = time.perf_counter() - start
-        state["kind"] = "repair" if nl.builds == 1 else "build"
+        if full_build:
+            nl.build(new, h, 3)
+        else:
+            nl.update(new, h, 3)
+        return time.perf_counter() - start, "repair" if nl.builds == 1 else "build"
 
-    def build():
-        nl = NeighbourList(n, skin=skin)
-        nl.update(pos, h, 3)
-        start = time.perf_counter()
-        nl.build(new, h, 3)
-        state["t"] = time.perf_counter() - start
-
-    best_repair = min(_once(repair, state) for _ in range(repeats))
-    kind = state["kind"]
-    best_build = min(_once(build, state) for _ in range(repeats))
+    repairs = [update_time(False) for _ in range(repeats)]
+    best_repair, kind = min(repairs)[0], repairs[0][1]
+    best_build = min(update_time(True)[0] for _ in range(repeats))
     return {"n": n, "fraction": fraction, "layout": layout, "moved": int(k),
             "update_kind": kind, "update_s": best_repair, "full_build_s": best_build,
             "update_over_build": best_repair / best_build}
-
-
-def _once(fn, state):
-    fn()
-    return state["t"]
 
 
 def main(argv=None) -> int:

@@ -181,13 +181,18 @@ class SelfGravity:
         whether this step ends it (its k-th step, or the one that lands)."""
         if self.substeps == 1:
             return
+        self.due = self._open_unless_open(sim, dt)
+
+    def _open_unless_open(self, sim, dt: float) -> bool:
+        """Open a cycle of k steps of size ``dt`` (its opening half-kick) if none is open;
+        True if the step under way ends it (the k-th, or the one that lands)."""
         landing = getattr(sim, "landing_time", np.inf)
         if self.steps_left == 0:
             self.cycle_length = min(self.substeps * dt, max(landing - sim.time, dt))
             self.cycle_elapsed = 0.0
             self.steps_left = self.substeps
             self._kick(sim, 0.5 * self.cycle_length)
-        self.due = self.steps_left == 1 or sim.time + dt >= landing * (1.0 - 1e-12)
+        return self.steps_left == 1 or sim.time + dt >= landing * (1.0 - 1e-12)
 
     def end_step(self, sim, dt: float) -> None:
         """After the step's rate evaluation: count the step; if it ended the cycle, the
@@ -223,14 +228,7 @@ class SelfGravity:
         longer than to the run loop's landing time), the field of the last interval's end.
         A cycle of individual steps is, seen from outside, one synchronised step, so this
         is the gravity cycle of global steps (begin_step) with cycles in place of steps."""
-        landing = getattr(sim, "landing_time", np.inf)
-        if self.steps_left == 0:
-            self.cycle_length = min(self.substeps * cycle, max(landing - sim.time, cycle))
-            self.cycle_elapsed = 0.0
-            self.steps_left = self.substeps
-            self._kick(sim, 0.5 * self.cycle_length)
-        self._closing = (self.steps_left == 1
-                         or sim.time + cycle >= landing * (1.0 - 1e-12))
+        self._closing = self._open_unless_open(sim, cycle)
         self.due = False
 
     def renew_at_cycle_end(self) -> None:
