@@ -40,7 +40,7 @@ sph:
 handoff:
   args: ""
 reaccumulate:
-  args: "--no-progress"
+  args: "--no-progress --ensemble 3"
 
 # Generic resources (threads, MB, minutes); the SLURM profile maps them onto the site.
 # runtime and mem_mb double on a retry (--retries in the profile).

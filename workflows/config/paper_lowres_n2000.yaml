@@ -42,7 +42,7 @@ sph:
 handoff:
   args: ""
 reaccumulate:
-  args: "--no-progress"
+  args: "--no-progress --ensemble 3"
 
 resources:
   sph: {threads: 1, mem_mb: 2000, runtime: 15}
