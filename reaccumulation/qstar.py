@@ -53,6 +53,11 @@ MEASURES = {"nbody": "M_lr_over_M_tot", "energy_balance": "M_lr_over_M_tot_energ
 #: each measure's per-run scatter (the N-body ensemble's sample std; the energy balance is a
 #: deterministic function of the SPH end state)
 MEASURE_STD = {"nbody": "M_lr_over_M_tot_std", "energy_balance": None}
+#: the measures whose value at the end of the N-body run may still grow: the merged largest
+#: body gains at most the mass bound to it but not yet merged (M_lr_bound - M_lr). On
+#: friction targets this mass merges slowly, as t^-0.5 to t^-0.8 with no plateau
+#: (benchmarks/reaccumulation/README.md), so it is carried as an error term, not waited out
+MEASURE_HORIZON = {"nbody": ("M_lr_bound_over_M_tot", "M_lr_over_M_tot"), "energy_balance": None}
 #: the cross-check's coverage factor: |N-body - energy balance| > K sigma_combined disagrees
 CROSS_CHECK_K = 2.0
 #: below this M_lr/M_tot (both measures) the cross-check gives no verdict: the energy
@@ -89,6 +94,7 @@ class QstarEstimate:
     limit_value: float | None = None
     extrapolated: float | None = None
     scatter_dex: float | None = None    # from the points' ensemble spread (None: none given)
+    horizon_dex: float | None = None    # from the points' unmerged bound mass (None: none given)
     notes: list = field(default_factory=list)
 
     def to_dict(self):
@@ -192,12 +198,15 @@ def scatter_dex(Q_R, fraction, fraction_std, target=TARGET_FRACTION, step=1e-6):
 
 
 def estimate_qstar(Q_R, fraction, method="interpolate", target=TARGET_FRACTION,
-                   fraction_std=None):
+                   fraction_std=None, fraction_horizon=None):
     """Q*_RD of one series from energies ``Q_R`` (J/kg) and remnant fractions M_lr/M_tot.
 
     ``fraction_std`` (optional, one per point, None where unknown) is each point's own
-    scatter; it gives :attr:`QstarEstimate.scatter_dex`. Returns a :class:`QstarEstimate`;
-    never raises on unbracketed or tiny tables.
+    scatter; it gives :attr:`QstarEstimate.scatter_dex`. ``fraction_horizon`` (optional, the
+    same form) is what each point's M_lr/M_tot may still gain after its run stopped (the
+    unmerged bound mass); propagated the same way, as a 1-sigma, it gives
+    :attr:`QstarEstimate.horizon_dex`. Returns a :class:`QstarEstimate`; never raises on
+    unbracketed or tiny tables.
     """
     if method not in METHODS:
         raise ValueError(f"method: unknown value {method!r}; expected one of {list(METHODS)}")
@@ -239,9 +248,12 @@ def estimate_qstar(Q_R, fraction, method="interpolate", target=TARGET_FRACTION,
         notes.append(f"M_lr/M_tot crosses {target} {len(pairs)} times (noise or resolution)")
     scatter = (None if fraction_std is None
                else scatter_dex(Q_R, fraction, fraction_std, target))
+    horizon = (None if fraction_horizon is None
+               else scatter_dex(Q_R, fraction, fraction_horizon, target))
     return QstarEstimate(float(10.0 ** x_star), sigma, True, flag, method, n,
                          bracket=[float(10.0 ** lo), float(10.0 ** hi)],
-                         extrapolated=extrapolated, scatter_dex=scatter, notes=notes)
+                         extrapolated=extrapolated, scatter_dex=scatter,
+                         horizon_dex=horizon, notes=notes)
 
 
 def combine_resolutions(estimates):
@@ -250,21 +262,22 @@ def combine_resolutions(estimates):
     ``estimates`` maps resolution (a number; larger = finer) to :class:`QstarEstimate`.
     The nominal value is the finest bracketed estimate; the resolution error is the absolute
     log10 difference to the next-finest bracketed one (None with a single resolution).
-    The scatter term (the bracketing points' ensemble spread, :func:`scatter_dex`) of the
-    nominal estimate joins the total in quadrature.
+    The scatter term (the bracketing points' ensemble spread, :func:`scatter_dex`) and the
+    horizon term (their unmerged bound mass) of the nominal estimate join the total in
+    quadrature.
     Returns a dict with Q_RD_star, sigma_dex (total), bracket_dex, resolution_dex,
-    scatter_dex, resolution.
+    scatter_dex, horizon_dex, resolution.
     """
     bracketed = sorted((r for r, e in estimates.items() if e.bracketed), reverse=True)
     finest = max(estimates) if estimates else None
     out = {"Q_RD_star": None, "sigma_dex": None, "bracket_dex": None, "resolution_dex": None,
-           "scatter_dex": None, "resolution": finest, "resolution_compared": None,
+           "scatter_dex": None, "horizon_dex": None, "resolution": finest, "resolution_compared": None,
            "bracketed": bool(bracketed), "notes": []}
     if not bracketed:
         return out
     best = estimates[bracketed[0]]
     out.update(Q_RD_star=best.Q_RD_star, bracket_dex=best.sigma_dex, resolution=bracketed[0],
-               scatter_dex=best.scatter_dex)
+               scatter_dex=best.scatter_dex, horizon_dex=best.horizon_dex)
     if bracketed[0] != finest:
         out["notes"].append(f"finest resolution {finest} is not bracketed; using {bracketed[0]}")
     if len(bracketed) >= 2:
@@ -273,8 +286,8 @@ def combine_resolutions(estimates):
         out["resolution_compared"] = bracketed[1]
     else:
         out["notes"].append("single bracketed resolution: the error bar has no resolution term")
-    parts = [p for p in (out["bracket_dex"], out["resolution_dex"], out["scatter_dex"])
-             if p is not None]
+    parts = [p for p in (out["bracket_dex"], out["resolution_dex"], out["scatter_dex"],
+                         out["horizon_dex"]) if p is not None]
     out["sigma_dex"] = math.sqrt(sum(p * p for p in parts)) if parts else None
     return out
 
@@ -352,6 +365,14 @@ def outcome_is_final(row) -> bool:
     return str(termination).split(":")[0].strip() in FINAL_TERMINATIONS
 
 
+def _still_to_gain(row, bound_key, merged_key):
+    """What a run's merged M_lr/M_tot may still gain: its bound minus its merged value."""
+    bound, merged = row.get(bound_key), row.get(merged_key)
+    if bound is None or merged is None:
+        return None
+    return max(float(bound) - float(merged), 0.0)
+
+
 def analyse_outcomes(rows, method="interpolate", measure="nbody", n_new=1, Q_max=None):
     """Q*_RD for every (target type, radius) of an outcome table.
 
@@ -379,10 +400,12 @@ def analyse_outcomes(rows, method="interpolate", measure="nbody", n_new=1, Q_max
             for row in group:
                 if row.get(key) is not None:
                     series.setdefault(row.get("resolution", 0), []).append(row)
-            std_key = MEASURE_STD[name]
+            std_key, horizon_keys = MEASURE_STD[name], MEASURE_HORIZON[name]
             estimates = {res: estimate_qstar(
                 [r["Q_R"] for r in rs], [r[key] for r in rs], method,
-                fraction_std=None if std_key is None else [r.get(std_key) for r in rs])
+                fraction_std=None if std_key is None else [r.get(std_key) for r in rs],
+                fraction_horizon=(None if horizon_keys is None
+                                  else [_still_to_gain(r, *horizon_keys) for r in rs]))
                 for res, rs in series.items()}
             per_measure[name] = (series, estimates, combine_resolutions(estimates))
         series, estimates, combined = per_measure[measure]
@@ -412,6 +435,7 @@ def analyse_outcomes(rows, method="interpolate", measure="nbody", n_new=1, Q_max
                              "resolution_dex": combined["resolution_dex"],
                              "resolution_compared": combined["resolution_compared"],
                              "scatter_dex": combined["scatter_dex"],
+                             "horizon_dex": combined["horizon_dex"],
                              "total_dex": sigma, "notes": combined["notes"]},
             "cross_check": cross_check_summary(group),
             "by_resolution": [dict(resolution=res, **est.to_dict())

@@ -221,6 +221,30 @@ def test_ensemble_scatter_propagates_through_the_crossing():
     assert budget["total_dex"] == pytest.approx(math.sqrt(0.5 ** 2 + expect ** 2), rel=1e-6)
 
 
+def test_unmerged_bound_mass_enters_the_error_budget_as_the_horizon_term():
+    # the same two points as above (derivatives 2.5 dex per unit f each); the merged M_lr may
+    # still gain its unmerged bound mass, 0.01 and 0.04 of M_tot: horizon 2.5 sqrt(0.01^2 +
+    # 0.04^2) = 0.1031 dex, added in quadrature to the bracket's 0.5 and the scatter
+    Q, f, sd, bound = [1.0, 10.0], [0.6, 0.4], [0.02, 0.03], [0.61, 0.44]
+    horizon = 2.5 * math.sqrt(0.01 ** 2 + 0.04 ** 2)
+    scatter = 2.5 * math.sqrt(0.02 ** 2 + 0.03 ** 2)
+    rows = [dict(target_type="hydro", R_t=1e4, resolution=300, Q_R=q, M_lr_over_M_tot=x,
+                 M_lr_over_M_tot_std=s, M_lr_bound_over_M_tot=b,
+                 M_lr_over_M_tot_energy_balance=x)
+            for q, x, s, b in zip(Q, f, sd, bound)]
+    budget = qstar.analyse_outcomes(rows)["hydro"][0]["error_budget"]
+    assert budget["horizon_dex"] == pytest.approx(horizon, rel=1e-6)
+    assert budget["total_dex"] == pytest.approx(
+        math.sqrt(0.5 ** 2 + scatter ** 2 + horizon ** 2), rel=1e-6)
+    # the energy-balance measure is a function of the SPH end state: no horizon term
+    eb = qstar.analyse_outcomes(rows, measure="energy_balance")["hydro"][0]["error_budget"]
+    assert eb["horizon_dex"] is None
+    # a bound value below the merged one (mass unbound by encounters) gains nothing
+    rows[1]["M_lr_bound_over_M_tot"] = 0.39
+    budget = qstar.analyse_outcomes(rows)["hydro"][0]["error_budget"]
+    assert budget["horizon_dex"] == pytest.approx(2.5 * 0.01, rel=1e-6)
+
+
 def test_cross_check_verdict_against_combined_uncertainty():
     # sigma^2 = sigma_ensemble^2 + (bound - merged)^2; disagree beyond k = 2 sigma
     row = dict(M_lr_over_M_tot=0.30, M_lr_over_M_tot_energy_balance=0.44,
