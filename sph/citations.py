@@ -45,6 +45,13 @@ HERNQUIST_KATZ_1989 = entry("Hernquist1989", "article", ["Hernquist, L.", "Katz,
 MONAGHAN_1997 = entry("Monaghan1997", "article", ["Monaghan, J. J."], 1997,
                       "SPH and Riemann solvers", "Journal of Computational Physics", 136,
                       "298--307")
+MORRIS_MONAGHAN_1997 = entry("Morris1997", "article", ["Morris, J. P.", "Monaghan, J. J."], 1997,
+                             "A switch to reduce SPH viscosity",
+                             "Journal of Computational Physics", 136, "41--50")
+ROSSWOG_2000 = entry("Rosswog2000", "article", ["Rosswog, S.", "Davies, M. B.",
+                                                "Thielemann, F.-K.", "Piran, T."], 2000,
+                     "Merging neutron stars: asymmetric systems", "Astronomy and Astrophysics",
+                     360, "171--184")
 SPRINGEL_2005 = entry("Springel2005", "article", ["Springel, V."], 2005,
                       "The cosmological simulation code GADGET-2", "Monthly Notices of the Royal "
                       "Astronomical Society", 364, "1105--1134")
@@ -150,6 +157,9 @@ def scene_citations(scene: dict) -> list[dict]:
         out.append(citation(MONAGHAN_GINGOLD_1983, "the artificial viscosity"))
         if av["balsara"]:
             out.append(citation(BALSARA_1995, "the Balsara switch of the artificial viscosity"))
+        if av.get("switch", "none") == "morris_monaghan":
+            out += [citation(MORRIS_MONAGHAN_1997, "the time-dependent viscosity alpha"),
+                    citation(ROSSWOG_2000, "the bounded source term of the viscosity switch")]
     out += [citation(MONAGHAN_1997, "the signal speed of the Courant time step"),
             citation(SPRINGEL_2005, "the kick-drift-kick leapfrog"
                      + (" and the block time steps" if scene["time"].get("individual_steps")

@@ -96,7 +96,7 @@ DEFAULT_MAX_LEVEL_DIFFERENCE = 2
 CAPPED = -2
 #: process classes whose rates are evaluated correctly for an active subset
 SUPPORTED_PROCESSES = ("SelfGravity", "ExternalGravity", "RigidWalls", "DamageProcess",
-                       "PorosityProcess")
+                       "PorosityProcess", "ViscositySwitch")
 SUPPORTED_SCHEMES = ("FluidScheme", "SolidScheme")
 #: particle_limiter code of process k's per-particle limiter: PROCESS_LIMITER - k
 PROCESS_LIMITER = -3

@@ -7,8 +7,9 @@ deviatoric stress are physical there and are kept.
 
 Optional fields exist only where the scene uses them ("leave out what a scene does not
 need"): ``damage`` with a damage model or an initial damage, ``distention`` with porosity,
-``deviatoric_stress`` with strength. Readers treat an absent field as its default
-(damage 0, distention 1, stress 0).
+``deviatoric_stress`` with strength, ``viscosity_alpha`` with the viscosity switch.
+Readers treat an absent field as its default (damage 0, distention 1, stress 0; alpha 1,
+though a run without the switch uses the scene's constant alpha).
 """
 from __future__ import annotations
 
@@ -31,8 +32,12 @@ OPTIONAL_FIELDS = {
     "damage": ((), np.float64, "1", "tensile damage D in [0, 1] (Grady-Kipp)"),
     "distention": ((), np.float64, "1", "distention alpha = rho_s / rho >= 1 (P-alpha)"),
     "deviatoric_stress": ((3, 3), np.float64, "Pa", "deviatoric stress tensor S"),
+    "viscosity_alpha": ((), np.float64, "1",
+                        "the particle's own artificial-viscosity alpha (Morris & Monaghan 1997 "
+                        "switch)"),
 }
-OPTIONAL_DEFAULTS = {"damage": 0.0, "distention": 1.0, "deviatoric_stress": 0.0}
+OPTIONAL_DEFAULTS = {"damage": 0.0, "distention": 1.0, "deviatoric_stress": 0.0,
+                     "viscosity_alpha": 1.0}
 
 
 class Particles:

@@ -61,6 +61,9 @@ def build_processes(scene: dict, particles, materials):
     if scene["strength"]["enabled"]:
         from sph.scheme.solid import SolidScheme
         scheme = SolidScheme(scene)
+    if scene["artificial_viscosity"].get("switch", "none") == "morris_monaghan":
+        from sph.scheme.viscosity_switch import ViscositySwitch
+        processes.append(ViscositySwitch(scene))
     if scene["porosity"]["enabled"]:
         from sph.porosity.process import PorosityProcess
         processes.append(PorosityProcess(scene))

@@ -37,7 +37,8 @@ DEFAULTS = {
     "smoothing": {"h_min": 0.0, "max_neighbours": DEFAULT_MAX_NEIGHBOURS,
                   "neighbour_skin": DEFAULT_NEIGHBOUR_SKIN},
     "density": "summation",
-    "artificial_viscosity": {"alpha": 1.0, "beta": 2.0, "balsara": True},
+    "artificial_viscosity": {"alpha": 1.0, "beta": 2.0, "balsara": True, "switch": "none",
+                             "alpha_min": 0.1, "decay": 0.2},
     "artificial_stress": {"enabled": False, "epsilon": 0.3, "exponent": 4.0},
     "strength": {"enabled": False, "corrected_gradients": False},
     "damage": {"enabled": False, "damage_factor": 0.15},
@@ -273,6 +274,15 @@ def validate_scene(scene: dict, derived: dict | None = None) -> None:
         raise SceneError("scene key gravity.per_cycle: gravity once per cycle needs "
                          "time.individual_steps: true (with global steps, gravity.substeps "
                          "sets how many steps share one gravity evaluation)")
+    av = scene.get("artificial_viscosity", {})
+    if av.get("switch", "none") != "none":
+        if not av.get("alpha", 1.0) > 0.0:
+            raise SceneError("scene key artificial_viscosity.switch: a viscosity switch needs "
+                             "artificial_viscosity.alpha > 0 (its ceiling alpha_max)")
+        if av.get("alpha_min", 0.1) > av.get("alpha", 1.0):
+            raise SceneError(f"scene key artificial_viscosity.alpha_min: value "
+                             f"{av.get('alpha_min')!r} must not exceed artificial_viscosity."
+                             f"alpha = {av.get('alpha', 1.0)!r} (the switch's ceiling)")
     smoothing = scene.get("smoothing", {})
     if "h_max" in smoothing and smoothing["h_max"] <= smoothing.get("h_min", 0.0):
         raise SceneError(f"scene key smoothing.h_max: value {smoothing['h_max']!r} must exceed "

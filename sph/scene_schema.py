@@ -48,7 +48,12 @@ SCENE_SCHEMA = {
         "artificial_viscosity": {
             "type": "object", "additionalProperties": False,
             "properties": {"alpha": NON_NEGATIVE, "beta": NON_NEGATIVE,
-                           "balsara": {"type": "boolean"}},
+                           "balsara": {"type": "boolean"},
+                           # per-particle alpha (sph.scheme.viscosity_switch): alpha is then
+                           # the ceiling, alpha_min the floor, decay the constant ell of
+                           # tau = h / (ell c)
+                           "switch": {"enum": ["none", "morris_monaghan"]},
+                           "alpha_min": NON_NEGATIVE, "decay": POSITIVE},
         },
         "artificial_stress": {
             "type": "object", "additionalProperties": False,

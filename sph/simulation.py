@@ -67,8 +67,9 @@ class FluidScheme:
         fluid.fluid_force_pass(sim.kernel, sim.dim, p.position, p.velocity, p.mass,
                                p.smoothing_length, p.density, p.pressure, p.sound_speed,
                                sim.divergence, sim.curl, nb.neighbours, nb.neighbour_count,
-                               sim.av_alpha, sim.av_beta, sim.balsara, sim.acceleration,
-                               sim.energy_rate, sim.signal_speed, sim.active)
+                               sim.av_alpha, sim.av_beta, sim.balsara, sim.use_switch,
+                               sim.viscosity_alpha, sim.acceleration, sim.energy_rate,
+                               sim.signal_speed, sim.active)
 
 
 class Simulation:
@@ -123,6 +124,9 @@ class Simulation:
         # pairs inside the support, per particle (the lists may hold skin candidates too)
         self.pair_count = self.register("pair_count", np.zeros(n, dtype=np.int64))
         self._distention_dummy = np.ones(1)
+        self._alpha_dummy = np.ones(1)
+        # each particle has its own viscosity alpha: set by sph.scheme.viscosity_switch
+        self.use_switch = False
         # the particles whose rates the SPH passes compute: all of them, except in the
         # sub-steps of individual time steps (sph.individual_steps)
         self._all_particles = np.arange(n, dtype=np.int64)
@@ -133,6 +137,10 @@ class Simulation:
         for proc in self.processes:
             if hasattr(proc, "setup"):
                 proc.setup(self)
+        if not self.use_switch and particles.has("viscosity_alpha"):
+            # a snapshot of a run with the switch, continued without it: the constant alpha
+            # rules, and a stale per-particle alpha must not reach the outputs
+            del particles.fields["viscosity_alpha"]
         self._evolved = [("specific_internal_energy", "energy_rate")]
         if self.density_mode == fluid.DENSITY_CONTINUITY:
             self._evolved.append(("density", "density_rate"))
@@ -177,6 +185,10 @@ class Simulation:
 
     def state(self, name: str) -> np.ndarray:
         return self.particles.fields[name] if name in self.particles.fields else self.arrays[name]
+
+    @property
+    def viscosity_alpha(self):
+        return self.particles.viscosity_alpha if self.use_switch else self._alpha_dummy
 
     @property
     def use_porosity(self) -> bool:

@@ -113,20 +113,25 @@ fluid_density_pass = per_kernel(_make_fluid_density_pass, parallel=True,
 def _make_fluid_force_pass(kernel):
     def fluid_force_pass(dim, position, velocity, mass, smoothing_length, density,
                          pressure, sound_speed, divergence, curl, neighbours, neighbour_count,
-                         av_alpha, av_beta, use_balsara,
+                         av_alpha, av_beta, use_balsara, use_switch, viscosity_alpha,
                          acceleration_out, energy_rate_out, signal_speed_out, active):
         """Acceleration, du/dt and the maximum pair signal speed of the particles
-        ``active`` (every particle with global steps); only those rows are written."""
+        ``active`` (every particle with global steps); only those rows are written.
+        With ``use_switch`` each particle's viscosity factor is scaled by its own
+        ``viscosity_alpha`` / ``av_alpha`` (:mod:`sph.scheme.viscosity_switch`)."""
         n = position.shape[0]
         support2 = SUPPORT * SUPPORT
         # per-particle factors the pair loop reads for every neighbour: computed once here
         p_over_rho2 = np.empty(n)
         balsara = np.ones(n)
+        inv_alpha = 1.0 / av_alpha if av_alpha > 0.0 else 0.0
         for i in prange(n):
             p_over_rho2[i] = pressure[i] / (density[i] * density[i])
             if use_balsara:
                 balsara[i] = balsara_factor(divergence[i], curl[i], sound_speed[i],
                                             smoothing_length[i])
+            if use_switch:
+                balsara[i] *= viscosity_alpha[i] * inv_alpha
         for a in prange(active.shape[0]):
             i = active[a]
             hi = smoothing_length[i]

@@ -243,12 +243,14 @@ def _make_solid_force_pass(kernel, use_artificial_stress):
     def solid_force_pass(dim, position, velocity, mass, smoothing_length, density,
                          effective_pressure, deviatoric_stress, longitudinal_speed, divergence,
                          curl, neighbours, neighbour_count, av_alpha, av_beta, use_balsara,
-                         artificial_stress, artificial_stress_exponent,
+                         use_switch, viscosity_alpha, artificial_stress, artificial_stress_exponent,
                          acceleration_out, energy_rate_out, signal_speed_out, active):
         """Acceleration, du/dt and the largest pair signal speed of the particles
         ``active`` (every particle with global steps); only those rows are written. The
         per-particle factors are computed for all particles (inactive neighbours enter
-        with their predicted state)."""
+        with their predicted state). With ``use_switch`` each particle's viscosity factor
+        is scaled by its own ``viscosity_alpha`` / ``av_alpha``
+        (:mod:`sph.scheme.viscosity_switch`)."""
         n = position.shape[0]
         support2 = SUPPORT * SUPPORT
         # per-particle factors every neighbour reads: sigma / rho^2 (6 components), the Balsara
@@ -256,6 +258,7 @@ def _make_solid_force_pass(kernel, use_artificial_stress):
         sigma_over_rho2 = np.empty((n, 6))
         balsara = np.ones(n)
         spacing = np.empty(n)
+        inv_alpha = 1.0 / av_alpha if av_alpha > 0.0 else 0.0
         for i in prange(n):
             inv_rho2 = 1.0 / (density[i] * density[i])
             p_eff = effective_pressure[i]
@@ -268,6 +271,8 @@ def _make_solid_force_pass(kernel, use_artificial_stress):
             if use_balsara:
                 balsara[i] = balsara_factor(divergence[i], curl[i], longitudinal_speed[i],
                                             smoothing_length[i])
+            if use_switch:
+                balsara[i] *= viscosity_alpha[i] * inv_alpha
             spacing[i] = (mass[i] / density[i]) ** (1.0 / dim) if use_artificial_stress else 0.0
         for a in prange(active.shape[0]):
             i = active[a]
@@ -459,7 +464,7 @@ class SolidScheme:
                          p.density, sim.arrays["effective_pressure"], p.deviatoric_stress,
                          sim.arrays["longitudinal_speed"], sim.divergence, sim.curl,
                          nb.neighbours, nb.neighbour_count, sim.av_alpha, sim.av_beta,
-                         sim.balsara, sim.arrays.get("artificial_stress", self._dummy_tensor),
+                         sim.balsara, sim.use_switch, sim.viscosity_alpha, sim.arrays.get("artificial_stress", self._dummy_tensor),
                          self.exponent, sim.acceleration, sim.energy_rate, sim.signal_speed,
                          sim.active)
 
