@@ -119,6 +119,28 @@ def test_sedov_shock_radius(run_scene_cached):
     assert abs(summary["energy_error"]) < 3e-3
 
 
+@pytest.mark.slow
+def test_sedov_shock_radius_at_64_cubed():
+    """Issue 23's goal: Sedov's shock radius within 2 % at 64^3. With individual time steps
+    (the blast's hot centre and cold ambient spread the steps over 6 levels; 112 s on one
+    loaded thread instead of the hours of global steps, docs/shocks.md) the density peak
+    sits at 0.981 R (measured -1.9 %; 0.952 at 32^3, 0.903 at 16^3: first order). Energy:
+    measured -2.9e-3 (individual steps: the time-integration error of the sub-steps at the
+    blast's start; -9.4e-4 at 32^3); bound 5e-3."""
+    import tempfile
+    from sph.io.snapshot import read_snapshot
+    from sph.run import run_scene
+    scene = load_scene("sedov", ["output.snapshots=false", "time.individual_steps=true",
+                                 "initial_conditions.parameters.n_per_side=64"])
+    with tempfile.TemporaryDirectory() as out:
+        summary = run_scene(scene, out)
+        particles, attrs = read_snapshot(f"{out}/final.h5")
+    r_peak, _ = sedov_peak_radius(particles)
+    r_exact = sedov_shock_radius(1.0, 1.0, float(attrs["time"]), 5.0 / 3.0)
+    assert abs(r_peak - r_exact) / r_exact < 0.02
+    assert abs(summary["energy_error"]) < 5e-3
+
+
 @pytest.mark.parametrize("override,key", [
     ("initial_conditions.parameters.left.density=-1", "initial_conditions.parameters.left.density"),
     ("materials.gas.gamma=0.9", "materials.gas.gamma"),
