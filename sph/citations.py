@@ -52,6 +52,9 @@ ROSSWOG_2000 = entry("Rosswog2000", "article", ["Rosswog, S.", "Davies, M. B.",
                                                 "Thielemann, F.-K.", "Piran, T."], 2000,
                      "Merging neutron stars: asymmetric systems", "Astronomy and Astrophysics",
                      360, "171--184")
+PRICE_2008 = entry("Price2008", "article", ["Price, D. J."], 2008,
+                   "Modelling discontinuities and Kelvin-Helmholtz instabilities in SPH",
+                   "Journal of Computational Physics", 227, "10040--10057")
 SPRINGEL_2005 = entry("Springel2005", "article", ["Springel, V."], 2005,
                       "The cosmological simulation code GADGET-2", "Monthly Notices of the Royal "
                       "Astronomical Society", 364, "1105--1134")
@@ -160,6 +163,8 @@ def scene_citations(scene: dict) -> list[dict]:
         if av.get("switch", "none") == "morris_monaghan":
             out += [citation(MORRIS_MONAGHAN_1997, "the time-dependent viscosity alpha"),
                     citation(ROSSWOG_2000, "the bounded source term of the viscosity switch")]
+    if scene.get("artificial_conductivity", {}).get("alpha", 0.0) > 0.0:
+        out.append(citation(PRICE_2008, "the artificial thermal conductivity"))
     out += [citation(MONAGHAN_1997, "the signal speed of the Courant time step"),
             citation(SPRINGEL_2005, "the kick-drift-kick leapfrog"
                      + (" and the block time steps" if scene["time"].get("individual_steps")

@@ -39,6 +39,7 @@ DEFAULTS = {
     "density": "summation",
     "artificial_viscosity": {"alpha": 1.0, "beta": 2.0, "balsara": True, "switch": "none",
                              "alpha_min": 0.1, "decay": 0.2},
+    "artificial_conductivity": {"alpha": 0.0},
     "artificial_stress": {"enabled": False, "epsilon": 0.3, "exponent": 4.0},
     "strength": {"enabled": False, "corrected_gradients": False},
     "damage": {"enabled": False, "damage_factor": 0.15},
@@ -274,6 +275,11 @@ def validate_scene(scene: dict, derived: dict | None = None) -> None:
         raise SceneError("scene key gravity.per_cycle: gravity once per cycle needs "
                          "time.individual_steps: true (with global steps, gravity.substeps "
                          "sets how many steps share one gravity evaluation)")
+    if (scene.get("artificial_conductivity", {}).get("alpha", 0.0) > 0.0
+            and scene.get("strength", {}).get("enabled")):
+        raise SceneError("scene key artificial_conductivity.alpha: the artificial conductivity "
+                         "is implemented in the fluid scheme only; set strength.enabled: false "
+                         "or artificial_conductivity.alpha: 0")
     av = scene.get("artificial_viscosity", {})
     if av.get("switch", "none") != "none":
         if not av.get("alpha", 1.0) > 0.0:

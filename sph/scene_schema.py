@@ -55,6 +55,11 @@ SCENE_SCHEMA = {
                            "switch": {"enum": ["none", "morris_monaghan"]},
                            "alpha_min": NON_NEGATIVE, "decay": POSITIVE},
         },
+        # Price (2008) conductivity in du/dt, alpha_u (0: off); fluid scheme only
+        "artificial_conductivity": {
+            "type": "object", "additionalProperties": False,
+            "properties": {"alpha": NON_NEGATIVE},
+        },
         "artificial_stress": {
             "type": "object", "additionalProperties": False,
             "properties": {"enabled": {"type": "boolean"}, "epsilon": NON_NEGATIVE,

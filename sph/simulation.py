@@ -64,19 +64,20 @@ class FluidScheme:
         p = sim.particles
         nb = sim.neighbours
         self.before_forces_pressure(sim)
-        fluid.fluid_force_pass(sim.kernel, sim.dim, p.position, p.velocity, p.mass,
-                               p.smoothing_length, p.density, p.pressure, p.sound_speed,
-                               sim.divergence, sim.curl, nb.neighbours, nb.neighbour_count,
-                               sim.av_alpha, sim.av_beta, sim.balsara, sim.use_switch,
-                               sim.viscosity_alpha, sim.acceleration, sim.energy_rate,
-                               sim.signal_speed, sim.active)
+        fluid.fluid_force_pass(sim.kernel, sim.conductivity > 0.0, sim.dim, p.position,
+                               p.velocity, p.mass, p.smoothing_length, p.density, p.pressure,
+                               p.sound_speed, sim.divergence, sim.curl, nb.neighbours,
+                               nb.neighbour_count, sim.av_alpha, sim.av_beta, sim.balsara,
+                               sim.use_switch, sim.viscosity_alpha,
+                               p.specific_internal_energy, sim.conductivity, sim.acceleration,
+                               sim.energy_rate, sim.signal_speed, sim.active)
 
 
 class Simulation:
     def __init__(self, particles, materials, dim: int, *, kernel: int, eta: float,
                  h_min: float = 0.0, h_max: float = np.inf, density_mode: int = 0,
                  av_alpha: float = 1.0, av_beta: float = 2.0, balsara: bool = True,
-                 courant: float = DEFAULT_COURANT,
+                 conductivity: float = 0.0, courant: float = DEFAULT_COURANT,
                  accel_factor: float = DEFAULT_ACCELERATION_FACTOR,
                  energy_factor: float = DEFAULT_ENERGY_FACTOR,
                  dt_min: float = 0.0, dt_max: float = np.inf, max_neighbours: int = DEFAULT_MAX_NEIGHBOURS,
@@ -94,6 +95,8 @@ class Simulation:
         self.av_alpha = float(av_alpha)
         self.av_beta = float(av_beta)
         self.balsara = bool(balsara)
+        # the artificial conductivity's alpha_u (0: off; sph.scheme.artificial_conductivity)
+        self.conductivity = float(conductivity)
         self.courant = float(courant)
         self.accel_factor = float(accel_factor)
         self.energy_factor = float(energy_factor)

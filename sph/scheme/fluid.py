@@ -29,6 +29,7 @@ import math
 import numpy as np
 from numba import njit, prange
 
+from sph.scheme.artificial_conductivity import conduction_pair
 from sph.scheme.artificial_viscosity import balsara_factor, viscosity_pair
 from sph.kernels import (PAIR_LOOP_FASTMATH, SUPPORT, kernel_gradient_factor, kernel_value,
                       kernel_value_and_gradient_factor, per_kernel)
@@ -110,15 +111,18 @@ fluid_density_pass = per_kernel(_make_fluid_density_pass, parallel=True,
                                 fastmath=PAIR_LOOP_FASTMATH)
 
 
-def _make_fluid_force_pass(kernel):
+def _make_fluid_force_pass(kernel, use_conductivity):
     def fluid_force_pass(dim, position, velocity, mass, smoothing_length, density,
                          pressure, sound_speed, divergence, curl, neighbours, neighbour_count,
                          av_alpha, av_beta, use_balsara, use_switch, viscosity_alpha,
+                         specific_internal_energy, conductivity_alpha,
                          acceleration_out, energy_rate_out, signal_speed_out, active):
         """Acceleration, du/dt and the maximum pair signal speed of the particles
         ``active`` (every particle with global steps); only those rows are written.
         With ``use_switch`` each particle's viscosity factor is scaled by its own
-        ``viscosity_alpha`` / ``av_alpha`` (:mod:`sph.scheme.viscosity_switch`)."""
+        ``viscosity_alpha`` / ``av_alpha`` (:mod:`sph.scheme.viscosity_switch`). With
+        ``use_conductivity`` (a compiled variant) du/dt gains the artificial conductivity
+        of :mod:`sph.scheme.artificial_conductivity`."""
         n = position.shape[0]
         support2 = SUPPORT * SUPPORT
         # per-particle factors the pair loop reads for every neighbour: computed once here
@@ -137,6 +141,8 @@ def _make_fluid_force_pass(kernel):
             hi = smoothing_length[i]
             rho_i = density[i]
             p_over_rho2_i = p_over_rho2[i]
+            p_i = pressure[i]
+            u_i = specific_internal_energy[i]
             ci = sound_speed[i]
             fi = balsara[i]
             xi = position[i, 0]
@@ -183,6 +189,12 @@ def _make_fluid_force_pass(kernel):
                 ay -= term * gy
                 az -= term * gz
                 du += mj * (p_over_rho2_i + 0.5 * visc) * (vx * gx + vy * gy + vz * gz)
+                if use_conductivity:
+                    # f r = r_ij-hat . grad_i W_ij <= 0: heat flows from the hotter particle
+                    du += mj * conduction_pair(p_i, pressure[j], u_i,
+                                               specific_internal_energy[j],
+                                               0.5 * (rho_i + density[j]),
+                                               conductivity_alpha) * (f * r)
                 vsig_max_bits = max(vsig_max_bits, float_bits(vsig))
             acceleration_out[i, 0] = ax
             acceleration_out[i, 1] = ay
@@ -193,7 +205,10 @@ def _make_fluid_force_pass(kernel):
     return fluid_force_pass
 
 
-fluid_force_pass = per_kernel(_make_fluid_force_pass, parallel=True, fastmath=PAIR_LOOP_FASTMATH)
+#: fluid_force_pass(kernel, use_conductivity, dim, position, ...): one compiled loop per kernel
+#: and conductivity switch
+fluid_force_pass = per_kernel(_make_fluid_force_pass, n_flags=1, parallel=True,
+                              fastmath=PAIR_LOOP_FASTMATH)
 
 
 @njit(cache=True)
