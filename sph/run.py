@@ -100,7 +100,8 @@ def build_simulation(scene: dict, particles=None) -> Simulation:
     sim = Simulation(
         particles, materials, scene["dim"], kernel=kernel, eta=eta,
         h_min=smoothing["h_min"], h_max=smoothing.get("h_max", np.inf),
-        density_mode=DENSITY_MODES[scene["density"]], av_alpha=av["alpha"],
+        density_mode=DENSITY_MODES[scene["density"]],
+        density_grad_h=scene["density"] == "continuity_grad_h", av_alpha=av["alpha"],
         av_beta=av["beta"], balsara=av["balsara"],
         conductivity=scene["artificial_conductivity"]["alpha"], courant=t["courant"],
         accel_factor=t["acceleration_factor"], energy_factor=t["energy_factor"],

@@ -275,6 +275,9 @@ def validate_scene(scene: dict, derived: dict | None = None) -> None:
         raise SceneError("scene key gravity.per_cycle: gravity once per cycle needs "
                          "time.individual_steps: true (with global steps, gravity.substeps "
                          "sets how many steps share one gravity evaluation)")
+    if scene.get("density") == "continuity_grad_h" and scene.get("strength", {}).get("enabled"):
+        raise SceneError("scene key density: continuity_grad_h is implemented in the fluid "
+                         "scheme only; set strength.enabled: false or density: continuity")
     if (scene.get("artificial_conductivity", {}).get("alpha", 0.0) > 0.0
             and scene.get("strength", {}).get("enabled")):
         raise SceneError("scene key artificial_conductivity.alpha: the artificial conductivity "

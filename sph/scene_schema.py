@@ -44,7 +44,7 @@ SCENE_SCHEMA = {
                 "neighbour_skin": {"type": "number", "minimum": 0.0, "maximum": 1.0},
             },
         },
-        "density": {"enum": ["summation", "continuity"]},
+        "density": {"enum": ["summation", "continuity", "continuity_grad_h"]},
         "artificial_viscosity": {
             "type": "object", "additionalProperties": False,
             "properties": {"alpha": NON_NEGATIVE, "beta": NON_NEGATIVE,

@@ -55,10 +55,11 @@ class FluidScheme:
     def density_pass(self, sim):
         p = sim.particles
         nb = sim.neighbours
-        fluid.fluid_density_pass(sim.kernel, sim.dim, sim.density_mode, p.position, p.velocity,
-                                 p.mass, p.smoothing_length, p.density, nb.neighbours,
-                                 nb.neighbour_count, sim.density_rate, sim.divergence,
-                                 sim.curl, sim.pair_count, sim.active)
+        previous = (sim.density_rate.copy() if sim.density_grad_h else sim.density_rate)
+        fluid.fluid_density_pass(sim.kernel, sim.density_grad_h, sim.dim, sim.density_mode,
+                                 p.position, p.velocity, p.mass, p.smoothing_length, p.density,
+                                 nb.neighbours, nb.neighbour_count, previous, sim.density_rate,
+                                 sim.divergence, sim.curl, sim.pair_count, sim.active)
 
     def force_pass(self, sim):
         p = sim.particles
@@ -76,6 +77,7 @@ class FluidScheme:
 class Simulation:
     def __init__(self, particles, materials, dim: int, *, kernel: int, eta: float,
                  h_min: float = 0.0, h_max: float = np.inf, density_mode: int = 0,
+                 density_grad_h: bool = False,
                  av_alpha: float = 1.0, av_beta: float = 2.0, balsara: bool = True,
                  conductivity: float = 0.0, courant: float = DEFAULT_COURANT,
                  accel_factor: float = DEFAULT_ACCELERATION_FACTOR,
@@ -92,6 +94,8 @@ class Simulation:
         self.h_min = float(h_min)
         self.h_max = float(h_max)
         self.density_mode = int(density_mode)
+        # continuity density with the dh/dt term of a variable h (sph.scheme.fluid)
+        self.density_grad_h = bool(density_grad_h)
         self.av_alpha = float(av_alpha)
         self.av_beta = float(av_beta)
         self.balsara = bool(balsara)

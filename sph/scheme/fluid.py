@@ -37,12 +37,15 @@ from sph.numerics import bits_float, float_bits
 
 DENSITY_SUMMATION = 0
 DENSITY_CONTINUITY = 1
-DENSITY_MODES = {"summation": DENSITY_SUMMATION, "continuity": DENSITY_CONTINUITY}
+#: scene key ``density`` -> the integration mode; ``continuity_grad_h`` integrates the
+#: continuity density with the dh/dt term of a variable h (below), a compiled variant
+DENSITY_MODES = {"summation": DENSITY_SUMMATION, "continuity": DENSITY_CONTINUITY,
+                 "continuity_grad_h": DENSITY_CONTINUITY}
 
 
-def _make_fluid_density_pass(kernel):
+def _make_fluid_density_pass(kernel, use_grad_h):
     def fluid_density_pass(dim, density_mode, position, velocity, mass, smoothing_length,
-                           density, neighbours, neighbour_count,
+                           density, neighbours, neighbour_count, previous_density_rate,
                            density_rate_out, divergence_out, curl_out, pair_count_out, active):
         """Density (summation, written into ``density``) or its rate (continuity),
         div v and |curl v|, of the particles ``active`` (all of them, ``arange(n)``, with
@@ -52,6 +55,15 @@ def _make_fluid_density_pass(kernel):
         ``density`` is read (continuity) or overwritten (summation). The neighbour lists may
         hold candidates beyond the support (a list reused over several steps carries a
         skin); they are skipped here, and ``pair_count_out[i]`` counts the pairs inside it.
+
+        With ``use_grad_h`` (a compiled variant; scene ``density: continuity_grad_h``) the
+        rate is the time derivative of the summation density with its variable h:
+        d rho_i/dt = sum_j m_j [v_ij . grad_i W_ij + dW_ij/dh_ij (dh_i/dt + dh_j/dt) / 2]
+        + m_i dW(0, h_i)/dh_i dh_i/dt, with dW/dh = -(dim W + r dW/dr) / h and
+        dh/dt = -(h / (dim rho)) d rho/dt from h = eta (m / rho)^(1/dim). The particle's own
+        dh_i/dt is solved for (the rate is linear in it); the neighbours' come from
+        ``previous_density_rate`` (the last evaluation's, a copy, so the parallel loop reads
+        no row another iteration writes).
         """
         support2 = SUPPORT * SUPPORT
         for a in prange(active.shape[0]):
@@ -63,8 +75,14 @@ def _make_fluid_density_pass(kernel):
             vxi = velocity[i, 0]
             vyi = velocity[i, 1]
             vzi = velocity[i, 2]
-            rho_sum = mass[i] * kernel_value(kernel, dim, 0.0, hi)
+            w_self = kernel_value(kernel, dim, 0.0, hi)
+            rho_sum = mass[i] * w_self
             drho = 0.0
+            # grad-h: sum_j m_j dW_ij/dh_ij / 2 (own-rate coefficient, with the self term's
+            # m_i dW(0, h_i)/dh_i) and sum_j m_j dW_ij/dh_ij dh_j/dt / 2 (neighbours' rates)
+            wh_self = -mass[i] * dim * w_self / hi
+            wh_own = 0.0
+            wh_neighbours = 0.0
             cx = 0.0
             cy = 0.0
             cz = 0.0
@@ -92,6 +110,12 @@ def _make_fluid_density_pass(kernel):
                 vy = vyi - velocity[j, 1]
                 vz = vzi - velocity[j, 2]
                 drho += mj * (vx * gx + vy * gy + vz * gz)
+                if use_grad_h:
+                    dw_dh = -(dim * w + r2 * f) / h_ij
+                    hj = smoothing_length[j]
+                    hdot_j = -hj * previous_density_rate[j] / (dim * density[j])
+                    wh_own += 0.5 * mj * dw_dh
+                    wh_neighbours += 0.5 * mj * dw_dh * hdot_j
                 # curl v_i = -(1/rho_i) sum_j m_j v_ij x grad_i W_ij
                 cx += mj * (vy * gz - vz * gy)
                 cy += mj * (vz * gx - vx * gz)
@@ -99,6 +123,9 @@ def _make_fluid_density_pass(kernel):
             if density_mode == DENSITY_SUMMATION:
                 density[i] = rho_sum
             rho = density[i]
+            if use_grad_h:
+                # drho = A + (wh_own + wh_self) hdot_i + wh_neighbours, hdot_i = -h drho/(dim rho)
+                drho = (drho + wh_neighbours) / (1.0 + (wh_own + wh_self) * hi / (dim * rho))
             density_rate_out[i] = drho
             divergence_out[i] = -drho / rho
             curl_out[i] = math.sqrt(cx * cx + cy * cy + cz * cz) / rho
@@ -107,7 +134,9 @@ def _make_fluid_density_pass(kernel):
     return fluid_density_pass
 
 
-fluid_density_pass = per_kernel(_make_fluid_density_pass, parallel=True,
+#: fluid_density_pass(kernel, use_grad_h, dim, density_mode, ...): one compiled loop per
+#: kernel and grad-h switch
+fluid_density_pass = per_kernel(_make_fluid_density_pass, n_flags=1, parallel=True,
                                 fastmath=PAIR_LOOP_FASTMATH)
 
 
