@@ -18,19 +18,12 @@ from __future__ import annotations
 import argparse
 import json
 import os
-import subprocess
+import sys
 import time
+from pathlib import Path
 
-
-def cpu_model() -> str:
-    try:
-        out = subprocess.run(["lscpu"], capture_output=True, text=True).stdout
-    except OSError:
-        return "unknown"
-    for line in out.splitlines():
-        if line.startswith("Model name"):
-            return line.split(":", 1)[1].strip()
-    return "unknown"
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))   # benchmarks/: bench_machine
+from bench_machine import cpu_model  # noqa: E402
 
 
 def row(spec: str) -> dict:
