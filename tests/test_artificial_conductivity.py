@@ -5,6 +5,11 @@ total energy is conserved (the pair term is antisymmetric), nothing flows across
 in pressure equilibrium (its signal speed vanishes), and on the Noh implosion, the problem
 it is for, the wall-heating error at the centre falls. The measured effect on Toro's tests
 and Noh: benchmarks/shocks/README.md.
+
+The two runs with the term are `slow` tests: its compiled variant of the fluid force pass
+takes ~45 s to compile in a fresh clone (measured 2026-12-18), a tenth of the default run's
+budget, for an option that is off by default; the pair term itself and the scene checks
+run by default.
 """
 import numpy as np
 import pytest
@@ -30,6 +35,7 @@ def test_pair_term_sends_heat_down_the_gradient_and_conserves_energy():
     assert conduction_pair(1.0, 1.0, 3.0, 1.0, rho, 1.0) == 0.0
 
 
+@pytest.mark.slow
 def test_sod_with_conductivity_conserves_energy(run_scene_cached):
     """Sod (the scene's defaults, 450 particles): the conductivity moves energy between
     particles only, so the total-energy error stays that of the time integration (measured
@@ -43,6 +49,7 @@ def test_sod_with_conductivity_conserves_energy(run_scene_cached):
     assert compare_snapshot(str(out / "final.h5"))["l1"]["density"]["L1"] < 0.006
 
 
+@pytest.mark.slow
 def test_noh_cylindrical_wall_heating_falls_with_conductivity(run_scene_cached):
     """Noh 2D at its defaults (32 per radius): the conductivity removes part of the excess
     entropy of the first-shocked gas, so the centre (r < 0.25 r_s) is less underdense
