@@ -26,6 +26,7 @@ from sph.integrator import DEFAULT_ACCELERATION_FACTOR, DEFAULT_COURANT, DEFAULT
 from sph.gravity.process import DEFAULT_GRAVITY_SUBSTEPS
 from sph.gravity.tree import DEFAULT_REBUILD_DISPLACEMENT, DEFAULT_REBUILD_INTERVAL
 from sph.neighbours import DEFAULT_MAX_NEIGHBOURS, DEFAULT_NEIGHBOUR_SKIN
+from sph.scheme.viscosity_switch import DEFAULT_ALPHA_MIN, DEFAULT_DECAY
 from sph.materials import MODEL_TABLES, PARAMETER_NAMES, MaterialTable
 from sph.scene_schema import SCENE_SCHEMA
 
@@ -38,7 +39,7 @@ DEFAULTS = {
                   "neighbour_skin": DEFAULT_NEIGHBOUR_SKIN},
     "density": "summation",
     "artificial_viscosity": {"alpha": 1.0, "beta": 2.0, "balsara": True, "switch": "none",
-                             "alpha_min": 0.1, "decay": 0.2},
+                             "alpha_min": DEFAULT_ALPHA_MIN, "decay": DEFAULT_DECAY},
     "artificial_conductivity": {"alpha": 0.0},
     "artificial_stress": {"enabled": False, "epsilon": 0.3, "exponent": 4.0},
     "strength": {"enabled": False, "corrected_gradients": False},
@@ -288,7 +289,7 @@ def validate_scene(scene: dict, derived: dict | None = None) -> None:
         if not av.get("alpha", 1.0) > 0.0:
             raise SceneError("scene key artificial_viscosity.switch: a viscosity switch needs "
                              "artificial_viscosity.alpha > 0 (its ceiling alpha_max)")
-        if av.get("alpha_min", 0.1) > av.get("alpha", 1.0):
+        if av.get("alpha_min", DEFAULT_ALPHA_MIN) > av.get("alpha", 1.0):
             raise SceneError(f"scene key artificial_viscosity.alpha_min: value "
                              f"{av.get('alpha_min')!r} must not exceed artificial_viscosity."
                              f"alpha = {av.get('alpha', 1.0)!r} (the switch's ceiling)")

@@ -243,7 +243,8 @@ def _make_solid_force_pass(kernel, use_artificial_stress):
     def solid_force_pass(dim, position, velocity, mass, smoothing_length, density,
                          effective_pressure, deviatoric_stress, longitudinal_speed, divergence,
                          curl, neighbours, neighbour_count, av_alpha, av_beta, use_balsara,
-                         use_switch, viscosity_alpha, artificial_stress, artificial_stress_exponent,
+                         use_switch, viscosity_alpha, artificial_stress,
+                         artificial_stress_exponent,
                          acceleration_out, energy_rate_out, signal_speed_out, active):
         """Acceleration, du/dt and the largest pair signal speed of the particles
         ``active`` (every particle with global steps); only those rows are written. The
@@ -464,7 +465,8 @@ class SolidScheme:
                          p.density, sim.arrays["effective_pressure"], p.deviatoric_stress,
                          sim.arrays["longitudinal_speed"], sim.divergence, sim.curl,
                          nb.neighbours, nb.neighbour_count, sim.av_alpha, sim.av_beta,
-                         sim.balsara, sim.use_switch, sim.viscosity_alpha, sim.arrays.get("artificial_stress", self._dummy_tensor),
+                         sim.balsara, sim.use_switch, sim.viscosity_alpha,
+                         sim.arrays.get("artificial_stress", self._dummy_tensor),
                          self.exponent, sim.acceleration, sim.energy_rate, sim.signal_speed,
                          sim.active)
 

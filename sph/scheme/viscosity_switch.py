@@ -39,8 +39,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit, prange
 
-#: switch names of the scene key ``artificial_viscosity.switch``
-SWITCHES = ("none", "morris_monaghan")
+#: defaults of the scene keys artificial_viscosity.alpha_min and .decay (sph.scene.DEFAULTS)
 DEFAULT_ALPHA_MIN = 0.1
 DEFAULT_DECAY = 0.2
 
@@ -82,8 +81,8 @@ class ViscositySwitch:
     def __init__(self, scene: dict):
         av = scene["artificial_viscosity"]
         self.alpha_max = float(av["alpha"])
-        self.alpha_min = float(av.get("alpha_min", DEFAULT_ALPHA_MIN))
-        self.decay = float(av.get("decay", DEFAULT_DECAY))
+        self.alpha_min = float(av["alpha_min"])
+        self.decay = float(av["decay"])
 
     def setup(self, sim):
         p = sim.particles
