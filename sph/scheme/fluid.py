@@ -31,6 +31,8 @@ from numba import njit, prange
 
 from sph.scheme.artificial_conductivity import conduction_pair
 from sph.scheme.artificial_viscosity import balsara_factor, viscosity_pair
+from sph.scheme.gather import (H, MASS, N_KINEMATIC, PARTICLES_PER_TASK, VX, VY, VZ, X, Y, Z,
+                               gather_kinematics)
 from sph.kernels import (PAIR_LOOP_FASTMATH, SUPPORT, kernel_gradient_factor, kernel_value,
                       kernel_value_and_gradient_factor, per_kernel)
 from sph.numerics import bits_float, float_bits
@@ -41,6 +43,10 @@ DENSITY_CONTINUITY = 1
 #: continuity density with the dh/dt term of a variable h (below), a compiled variant
 DENSITY_MODES = {"summation": DENSITY_SUMMATION, "continuity": DENSITY_CONTINUITY,
                  "continuity_grad_h": DENSITY_CONTINUITY}
+
+
+#: row of the density pass's scratch block with grad-h: the neighbour's dh/dt
+H_RATE = N_KINEMATIC
 
 
 def _make_fluid_density_pass(kernel, use_grad_h):
@@ -54,7 +60,8 @@ def _make_fluid_density_pass(kernel, use_grad_h):
 
         ``density`` is read (continuity) or overwritten (summation). The neighbour lists may
         hold candidates beyond the support (a list reused over several steps carries a
-        skin); they are skipped here, and ``pair_count_out[i]`` counts the pairs inside it.
+        skin); they get zero weight in the two-stage loop (:mod:`sph.scheme.gather`), and
+        ``pair_count_out[i]`` counts the pairs inside it.
 
         With ``use_grad_h`` (a compiled variant; scene ``density: continuity_grad_h``) the
         rate is the time derivative of the summation density with its variable h:
@@ -66,70 +73,86 @@ def _make_fluid_density_pass(kernel, use_grad_h):
         no row another iteration writes).
         """
         support2 = SUPPORT * SUPPORT
-        for a in prange(active.shape[0]):
-            i = active[a]
-            hi = smoothing_length[i]
-            xi = position[i, 0]
-            yi = position[i, 1]
-            zi = position[i, 2]
-            vxi = velocity[i, 0]
-            vyi = velocity[i, 1]
-            vzi = velocity[i, 2]
-            w_self = kernel_value(kernel, dim, 0.0, hi)
-            rho_sum = mass[i] * w_self
-            drho = 0.0
-            # grad-h: sum_j m_j dW_ij/dh_ij / 2 (own-rate coefficient, with the self term's
-            # m_i dW(0, h_i)/dh_i) and sum_j m_j dW_ij/dh_ij dh_j/dt / 2 (neighbours' rates)
-            wh_self = -mass[i] * dim * w_self / hi
-            wh_own = 0.0
-            wh_neighbours = 0.0
-            cx = 0.0
-            cy = 0.0
-            cz = 0.0
-            pairs = 0
-            for k in range(neighbour_count[i]):
-                j = neighbours[i, k]
-                dx = xi - position[j, 0]
-                dy = yi - position[j, 1]
-                dz = zi - position[j, 2]
-                r2 = dx * dx + dy * dy + dz * dz
-                h_ij = 0.5 * (hi + smoothing_length[j])
-                if r2 >= support2 * h_ij * h_ij:
-                    continue
-                pairs += 1
-                r = math.sqrt(r2)
-                w, f = kernel_value_and_gradient_factor(kernel, dim, r, 1.0 / h_ij)
-                mj = mass[j]
-                # accumulated in either mode: a branch on the mode here stops LLVM from
-                # vectorising the loop (measured 2.3x slower)
-                rho_sum += mj * w
-                gx = f * dx
-                gy = f * dy
-                gz = f * dz
-                vx = vxi - velocity[j, 0]
-                vy = vyi - velocity[j, 1]
-                vz = vzi - velocity[j, 2]
-                drho += mj * (vx * gx + vy * gy + vz * gz)
+        n_active = active.shape[0]
+        n_tasks = (n_active + PARTICLES_PER_TASK - 1) // PARTICLES_PER_TASK
+        n_rows = N_KINEMATIC + (2 if use_grad_h else 0)
+        for task in prange(n_tasks):
+            # scratch block of the two-stage loop (sph.scheme.gather)
+            nbr = np.empty((n_rows, neighbours.shape[1]))
+            for a in range(task * PARTICLES_PER_TASK, min((task + 1) * PARTICLES_PER_TASK,
+                                                          n_active)):
+                i = active[a]
+                count = neighbour_count[i]
+                gather_kinematics(nbr, neighbours, i, count, position, velocity,
+                                  smoothing_length, mass)
                 if use_grad_h:
-                    dw_dh = -(dim * w + r2 * f) / h_ij
-                    hj = smoothing_length[j]
-                    hdot_j = -hj * previous_density_rate[j] / (dim * density[j])
-                    wh_own += 0.5 * mj * dw_dh
-                    wh_neighbours += 0.5 * mj * dw_dh * hdot_j
-                # curl v_i = -(1/rho_i) sum_j m_j v_ij x grad_i W_ij
-                cx += mj * (vy * gz - vz * gy)
-                cy += mj * (vz * gx - vx * gz)
-                cz += mj * (vx * gy - vy * gx)
-            if density_mode == DENSITY_SUMMATION:
-                density[i] = rho_sum
-            rho = density[i]
-            if use_grad_h:
-                # drho = A + (wh_own + wh_self) hdot_i + wh_neighbours, hdot_i = -h drho/(dim rho)
-                drho = (drho + wh_neighbours) / (1.0 + (wh_own + wh_self) * hi / (dim * rho))
-            density_rate_out[i] = drho
-            divergence_out[i] = -drho / rho
-            curl_out[i] = math.sqrt(cx * cx + cy * cy + cz * cz) / rho
-            pair_count_out[i] = pairs
+                    for k in range(count):
+                        j = neighbours[i, k]
+                        nbr[H_RATE, k] = (-smoothing_length[j] * previous_density_rate[j]
+                                          / (dim * density[j]))
+                hi = smoothing_length[i]
+                xi = position[i, 0]
+                yi = position[i, 1]
+                zi = position[i, 2]
+                vxi = velocity[i, 0]
+                vyi = velocity[i, 1]
+                vzi = velocity[i, 2]
+                w_self = kernel_value(kernel, dim, 0.0, hi)
+                rho_sum = mass[i] * w_self
+                drho = 0.0
+                # grad-h: sum_j m_j dW_ij/dh_ij / 2 (own-rate coefficient, with the self term's
+                # m_i dW(0, h_i)/dh_i) and sum_j m_j dW_ij/dh_ij dh_j/dt / 2 (neighbours' rates)
+                wh_self = -mass[i] * dim * w_self / hi
+                wh_own = 0.0
+                wh_neighbours = 0.0
+                cx = 0.0
+                cy = 0.0
+                cz = 0.0
+                pairs = 0
+                for k in range(count):
+                    dx = xi - nbr[X, k]
+                    dy = yi - nbr[Y, k]
+                    dz = zi - nbr[Z, k]
+                    r2 = dx * dx + dy * dy + dz * dz
+                    h_ij = 0.5 * (hi + nbr[H, k])
+                    # the support test as a select: a candidate beyond it (the skin of a reused
+                    # list) gets zero weight and gradient
+                    inside = r2 < support2 * h_ij * h_ij
+                    pairs += 1 if inside else 0
+                    r = math.sqrt(r2)
+                    w, f = kernel_value_and_gradient_factor(kernel, dim, r, 1.0 / h_ij)
+                    w = w if inside else 0.0
+                    f = f if inside else 0.0
+                    mj = nbr[MASS, k]
+                    # accumulated in either mode: a branch on the mode here stops LLVM from
+                    # vectorising the loop
+                    rho_sum += mj * w
+                    gx = f * dx
+                    gy = f * dy
+                    gz = f * dz
+                    vx = vxi - nbr[VX, k]
+                    vy = vyi - nbr[VY, k]
+                    vz = vzi - nbr[VZ, k]
+                    drho += mj * (vx * gx + vy * gy + vz * gz)
+                    if use_grad_h:
+                        dw_dh = -(dim * w + r2 * f) / h_ij
+                        wh_own += 0.5 * mj * dw_dh
+                        wh_neighbours += 0.5 * mj * dw_dh * nbr[H_RATE, k]
+                    # curl v_i = -(1/rho_i) sum_j m_j v_ij x grad_i W_ij
+                    cx += mj * (vy * gz - vz * gy)
+                    cy += mj * (vz * gx - vx * gz)
+                    cz += mj * (vx * gy - vy * gx)
+                if density_mode == DENSITY_SUMMATION:
+                    density[i] = rho_sum
+                rho = density[i]
+                if use_grad_h:
+                    # drho = A + (wh_own + wh_self) hdot_i + wh_neighbours,
+                    # hdot_i = -h drho / (dim rho)
+                    drho = (drho + wh_neighbours) / (1.0 + (wh_own + wh_self) * hi / (dim * rho))
+                density_rate_out[i] = drho
+                divergence_out[i] = -drho / rho
+                curl_out[i] = math.sqrt(cx * cx + cy * cy + cz * cz) / rho
+                pair_count_out[i] = pairs
 
     return fluid_density_pass
 
@@ -138,6 +161,13 @@ def _make_fluid_density_pass(kernel, use_grad_h):
 #: kernel and grad-h switch
 fluid_density_pass = per_kernel(_make_fluid_density_pass, n_flags=1, parallel=True,
                                 fastmath=PAIR_LOOP_FASTMATH)
+
+
+# rows of the force pass's scratch block after the kinematics (sph.scheme.gather); the last
+# two only with the artificial conductivity
+RHO, SPEED, VISCOSITY_FACTOR, P_OVER_RHO2 = range(N_KINEMATIC, N_KINEMATIC + 4)
+N_FLUID_FORCE_ROWS = N_KINEMATIC + 4
+PRESSURE, ENERGY = N_FLUID_FORCE_ROWS, N_FLUID_FORCE_ROWS + 1
 
 
 def _make_fluid_force_pass(kernel, use_conductivity):
@@ -165,71 +195,91 @@ def _make_fluid_force_pass(kernel, use_conductivity):
                                             smoothing_length[i])
             if use_switch:
                 balsara[i] *= viscosity_alpha[i] * inv_alpha
-        for a in prange(active.shape[0]):
-            i = active[a]
-            hi = smoothing_length[i]
-            rho_i = density[i]
-            p_over_rho2_i = p_over_rho2[i]
-            p_i = pressure[i]
-            u_i = specific_internal_energy[i]
-            ci = sound_speed[i]
-            fi = balsara[i]
-            xi = position[i, 0]
-            yi = position[i, 1]
-            zi = position[i, 2]
-            vxi = velocity[i, 0]
-            vyi = velocity[i, 1]
-            vzi = velocity[i, 2]
-            ax = 0.0
-            ay = 0.0
-            az = 0.0
-            du = 0.0
-            # running max of the (non-negative) pair signal speed, on the bit patterns
-            vsig_max_bits = float_bits(ci)
-            for k in range(neighbour_count[i]):
-                j = neighbours[i, k]
-                dx = xi - position[j, 0]
-                dy = yi - position[j, 1]
-                dz = zi - position[j, 2]
-                r2 = dx * dx + dy * dy + dz * dz
-                h_ij = 0.5 * (hi + smoothing_length[j])
-                if r2 >= support2 * h_ij * h_ij:
-                    continue
-                r = math.sqrt(r2)
-                f = kernel_gradient_factor(kernel, dim, r, 1.0 / h_ij)
-                gx = f * dx
-                gy = f * dy
-                gz = f * dz
-                vx = vxi - velocity[j, 0]
-                vy = vyi - velocity[j, 1]
-                vz = vzi - velocity[j, 2]
-                vdotx = vx * dx + vy * dy + vz * dz
-                cj = sound_speed[j]
-                # branch-free (zero for receding pairs), so that the loop vectorises
-                visc, mu = viscosity_pair(vdotx, r2, h_ij, 0.5 * (ci + cj),
-                                          0.5 * (rho_i + density[j]), av_alpha, av_beta)
-                visc *= 0.5 * (fi + balsara[j])
-                # signal speed (Monaghan 1997): c_i + c_j - 3 w_ij for approaching pairs
-                # (w_ij = v_ij . x_ij / r < 0); r > 0 whenever v_ij . x_ij < 0
-                vsig = ci + cj - 3.0 * min(vdotx, 0.0) / max(r, 1e-300)
-                mj = mass[j]
-                term = mj * (p_over_rho2_i + p_over_rho2[j] + visc)
-                ax -= term * gx
-                ay -= term * gy
-                az -= term * gz
-                du += mj * (p_over_rho2_i + 0.5 * visc) * (vx * gx + vy * gy + vz * gz)
-                if use_conductivity:
-                    # f r = r_ij-hat . grad_i W_ij <= 0: heat flows from the hotter particle
-                    du += mj * conduction_pair(p_i, pressure[j], u_i,
-                                               specific_internal_energy[j],
-                                               0.5 * (rho_i + density[j]),
-                                               conductivity_alpha) * (f * r)
-                vsig_max_bits = max(vsig_max_bits, float_bits(vsig))
-            acceleration_out[i, 0] = ax
-            acceleration_out[i, 1] = ay
-            acceleration_out[i, 2] = az
-            energy_rate_out[i] = du
-            signal_speed_out[i] = bits_float(vsig_max_bits)
+        n_active = active.shape[0]
+        n_tasks = (n_active + PARTICLES_PER_TASK - 1) // PARTICLES_PER_TASK
+        n_rows = N_FLUID_FORCE_ROWS + (2 if use_conductivity else 0)
+        for task in prange(n_tasks):
+            # scratch block of the two-stage loop (sph.scheme.gather)
+            nbr = np.empty((n_rows, neighbours.shape[1]))
+            for a in range(task * PARTICLES_PER_TASK, min((task + 1) * PARTICLES_PER_TASK,
+                                                          n_active)):
+                i = active[a]
+                count = neighbour_count[i]
+                gather_kinematics(nbr, neighbours, i, count, position, velocity,
+                                  smoothing_length, mass)
+                for k in range(count):
+                    j = neighbours[i, k]
+                    nbr[RHO, k] = density[j]
+                    nbr[SPEED, k] = sound_speed[j]
+                    nbr[VISCOSITY_FACTOR, k] = balsara[j]
+                    nbr[P_OVER_RHO2, k] = p_over_rho2[j]
+                    if use_conductivity:
+                        nbr[PRESSURE, k] = pressure[j]
+                        nbr[ENERGY, k] = specific_internal_energy[j]
+                hi = smoothing_length[i]
+                rho_i = density[i]
+                p_over_rho2_i = p_over_rho2[i]
+                p_i = pressure[i]
+                u_i = specific_internal_energy[i]
+                ci = sound_speed[i]
+                fi = balsara[i]
+                xi = position[i, 0]
+                yi = position[i, 1]
+                zi = position[i, 2]
+                vxi = velocity[i, 0]
+                vyi = velocity[i, 1]
+                vzi = velocity[i, 2]
+                ax = 0.0
+                ay = 0.0
+                az = 0.0
+                du = 0.0
+                # running max of the (non-negative) pair signal speed, on the bit patterns
+                vsig_max_bits = float_bits(ci)
+                for k in range(count):
+                    dx = xi - nbr[X, k]
+                    dy = yi - nbr[Y, k]
+                    dz = zi - nbr[Z, k]
+                    r2 = dx * dx + dy * dy + dz * dz
+                    h_ij = 0.5 * (hi + nbr[H, k])
+                    # the support test as a select: a candidate beyond it (the skin of a reused
+                    # list) gets a zero gradient, so it adds nothing
+                    inside = r2 < support2 * h_ij * h_ij
+                    r = math.sqrt(r2)
+                    f = kernel_gradient_factor(kernel, dim, r, 1.0 / h_ij)
+                    f = f if inside else 0.0
+                    gx = f * dx
+                    gy = f * dy
+                    gz = f * dz
+                    vx = vxi - nbr[VX, k]
+                    vy = vyi - nbr[VY, k]
+                    vz = vzi - nbr[VZ, k]
+                    vdotx = vx * dx + vy * dy + vz * dz
+                    cj = nbr[SPEED, k]
+                    # branch-free (zero for receding pairs), so that the loop vectorises
+                    visc, mu = viscosity_pair(vdotx, r2, h_ij, 0.5 * (ci + cj),
+                                              0.5 * (rho_i + nbr[RHO, k]), av_alpha, av_beta)
+                    visc *= 0.5 * (fi + nbr[VISCOSITY_FACTOR, k])
+                    # signal speed (Monaghan 1997): c_i + c_j - 3 w_ij for approaching pairs
+                    # (w_ij = v_ij . x_ij / r < 0); r > 0 whenever v_ij . x_ij < 0
+                    vsig = ci + cj - 3.0 * min(vdotx, 0.0) / max(r, 1e-300)
+                    vsig = vsig if inside else 0.0
+                    mj = nbr[MASS, k]
+                    term = mj * (p_over_rho2_i + nbr[P_OVER_RHO2, k] + visc)
+                    ax -= term * gx
+                    ay -= term * gy
+                    az -= term * gz
+                    du += mj * (p_over_rho2_i + 0.5 * visc) * (vx * gx + vy * gy + vz * gz)
+                    if use_conductivity:
+                        # f r = r_ij-hat . grad_i W_ij <= 0: heat flows from the hotter particle
+                        du += mj * conduction_pair(p_i, nbr[PRESSURE, k], u_i, nbr[ENERGY, k],
+                                                   0.5 * (rho_i + nbr[RHO, k]),
+                                                   conductivity_alpha) * (f * r)
+                    vsig_max_bits = max(vsig_max_bits, float_bits(vsig))
+                acceleration_out[i, 0] = ax
+                acceleration_out[i, 1] = ay
+                acceleration_out[i, 2] = az
+                energy_rate_out[i] = du
+                signal_speed_out[i] = bits_float(vsig_max_bits)
 
     return fluid_force_pass
 

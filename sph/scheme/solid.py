@@ -42,6 +42,8 @@ from numba import njit, prange
 from sph.scheme import fluid
 from sph.scheme.artificial_stress import artificial_stress_tensors
 from sph.scheme.artificial_viscosity import balsara_factor, viscosity_pair
+from sph.scheme.gather import (H, MASS, N_KINEMATIC, PARTICLES_PER_TASK, VX, VY, VZ, X, Y, Z,
+                               gather_kinematics)
 from sph.kernels import (PAIR_LOOP_FASTMATH, SUPPORT, kernel_value,
                       kernel_value_and_gradient_factor, per_kernel)
 from sph.numerics import bits_float, float_bits
@@ -49,8 +51,12 @@ from sph.materials import RHO0, SHEAR_MODULUS, YIELD_NONE
 from sph.strength.yield_strength import apply_yield_limit, damaged_pressure, shear_rate_invariant, yield_stress
 
 
-def _make_solid_density_pass(kernel):
-    def solid_density_pass(dim, density_mode, corrected, position, velocity, mass,
+#: row of the density pass's scratch block after the kinematics: the neighbour's volume m/rho
+VOLUME = N_KINEMATIC
+
+
+def _make_solid_density_pass(kernel, summation, corrected):
+    def solid_density_pass(dim, position, velocity, mass,
                            smoothing_length, density, neighbours, neighbour_count,
                            density_rate_out, velocity_gradient_out, divergence_out, curl_out,
                            pair_count_out, active):
@@ -59,146 +65,168 @@ def _make_solid_density_pass(kernel):
         sub-step with individual steps, :mod:`sph.individual_steps`); only their rows are
         written.
 
-        Candidates beyond the support (the skin of a reused list) are skipped;
-        ``pair_count_out[i]`` counts the pairs inside it. The 3x3 sums are kept in scalars
-        (no per-particle allocation inside the parallel loop).
+        Two stages (:mod:`sph.scheme.gather`): the candidates' fields are copied into a
+        contiguous block, then evaluated in one branch-free loop; candidates beyond the
+        support (the skin of a reused list) get zero weight, and ``pair_count_out[i]``
+        counts the pairs inside it. The 3x3 sums are kept in scalars
+        (no per-particle allocation inside the parallel loop). ``summation`` (density by
+        summation rather than continuity) and ``corrected`` (the Randles & Libersky
+        correction) are compile-time constants, so a run without them does not pay for
+        the kernel value, the density sum or the moment matrix (measured on the Fig. 4-like
+        impact: benchmarks/core/README.md).
         """
         support2 = SUPPORT * SUPPORT
-        for a in prange(active.shape[0]):
-            i = active[a]
-            hi = smoothing_length[i]
-            xi = position[i, 0]
-            yi = position[i, 1]
-            zi = position[i, 2]
-            vxi = velocity[i, 0]
-            vyi = velocity[i, 1]
-            vzi = velocity[i, 2]
-            rho_sum = mass[i] * kernel_value(kernel, dim, 0.0, hi)
-            drho = 0.0
-            # velocity gradient sum_j V_j (v_j - v_i)^a g^b
-            l00 = l01 = l02 = l10 = l11 = l12 = l20 = l21 = l22 = 0.0
-            # moment matrix sum_j V_j (x_j - x_i)^a g^b
-            m00 = m01 = m02 = m10 = m11 = m12 = m20 = m21 = m22 = 0.0
-            pairs = 0
-            for k in range(neighbour_count[i]):
-                j = neighbours[i, k]
-                dx0 = xi - position[j, 0]
-                dx1 = yi - position[j, 1]
-                dx2 = zi - position[j, 2]
-                r2 = dx0 * dx0 + dx1 * dx1 + dx2 * dx2
-                h_ij = 0.5 * (hi + smoothing_length[j])
-                if r2 >= support2 * h_ij * h_ij:
-                    continue
-                pairs += 1
-                r = math.sqrt(r2)
-                w, f = kernel_value_and_gradient_factor(kernel, dim, r, 1.0 / h_ij)
-                mj = mass[j]
-                # accumulated in either mode: a branch on the mode here stops LLVM from
-                # vectorising the loop (measured 2.3x slower); so is the moment matrix below
-                rho_sum += mj * w
-                g0 = f * dx0
-                g1 = f * dx1
-                g2 = f * dx2
-                v0 = velocity[j, 0] - vxi
-                v1 = velocity[j, 1] - vyi
-                v2 = velocity[j, 2] - vzi
-                drho -= mj * (v0 * g0 + v1 * g1 + v2 * g2)
-                vol = mj / density[j]
-                a0 = vol * v0
-                a1 = vol * v1
-                a2 = vol * v2
-                l00 += a0 * g0
-                l01 += a0 * g1
-                l02 += a0 * g2
-                l10 += a1 * g0
-                l11 += a1 * g1
-                l12 += a1 * g2
-                l20 += a2 * g0
-                l21 += a2 * g1
-                l22 += a2 * g2
-                # x_j - x_i = -dx (used only with corrected gradients)
-                b0 = -vol * dx0
-                b1 = -vol * dx1
-                b2 = -vol * dx2
-                m00 += b0 * g0
-                m01 += b0 * g1
-                m02 += b0 * g2
-                m10 += b1 * g0
-                m11 += b1 * g1
-                m12 += b1 * g2
-                m20 += b2 * g0
-                m21 += b2 * g1
-                m22 += b2 * g2
-            if density_mode == fluid.DENSITY_SUMMATION:
-                density[i] = rho_sum
-            if corrected:
-                # invert the dim x dim block; fall back to no correction when ill-conditioned
-                ok = True
-                i00 = i01 = i02 = i10 = i11 = i12 = i20 = i21 = i22 = 0.0
-                if dim == 1:
-                    if abs(m00) > 1e-3:
-                        i00 = 1.0 / m00
+        n_active = active.shape[0]
+        n_tasks = (n_active + PARTICLES_PER_TASK - 1) // PARTICLES_PER_TASK
+        for task in prange(n_tasks):
+            # scratch block of the two-stage loop (sph.scheme.gather)
+            nbr = np.empty((N_KINEMATIC + 1, neighbours.shape[1]))
+            for a in range(task * PARTICLES_PER_TASK, min((task + 1) * PARTICLES_PER_TASK,
+                                                          n_active)):
+                i = active[a]
+                count = neighbour_count[i]
+                gather_kinematics(nbr, neighbours, i, count, position, velocity,
+                                  smoothing_length, mass)
+                for k in range(count):
+                    nbr[VOLUME, k] = nbr[MASS, k] / density[neighbours[i, k]]
+                hi = smoothing_length[i]
+                xi = position[i, 0]
+                yi = position[i, 1]
+                zi = position[i, 2]
+                vxi = velocity[i, 0]
+                vyi = velocity[i, 1]
+                vzi = velocity[i, 2]
+                rho_sum = mass[i] * kernel_value(kernel, dim, 0.0, hi)
+                drho = 0.0
+                # velocity gradient sum_j V_j (v_j - v_i)^a g^b
+                l00 = l01 = l02 = l10 = l11 = l12 = l20 = l21 = l22 = 0.0
+                # moment matrix sum_j V_j (x_j - x_i)^a g^b
+                m00 = m01 = m02 = m10 = m11 = m12 = m20 = m21 = m22 = 0.0
+                pairs = 0
+                for k in range(count):
+                    dx0 = xi - nbr[X, k]
+                    dx1 = yi - nbr[Y, k]
+                    dx2 = zi - nbr[Z, k]
+                    r2 = dx0 * dx0 + dx1 * dx1 + dx2 * dx2
+                    h_ij = 0.5 * (hi + nbr[H, k])
+                    # the support test as a select (no branch): candidates beyond it (the
+                    # skin of a reused list) get a zero gradient and weight
+                    inside = r2 < support2 * h_ij * h_ij
+                    pairs += 1 if inside else 0
+                    r = math.sqrt(r2)
+                    w, f = kernel_value_and_gradient_factor(kernel, dim, r, 1.0 / h_ij)
+                    f = f if inside else 0.0
+                    mj = nbr[MASS, k]
+                    # compile-time switches: a branch on a run-time mode here stops LLVM
+                    # from vectorising the loop
+                    if summation:
+                        rho_sum += mj * (w if inside else 0.0)
+                    g0 = f * dx0
+                    g1 = f * dx1
+                    g2 = f * dx2
+                    v0 = nbr[VX, k] - vxi
+                    v1 = nbr[VY, k] - vyi
+                    v2 = nbr[VZ, k] - vzi
+                    drho -= mj * (v0 * g0 + v1 * g1 + v2 * g2)
+                    vol = nbr[VOLUME, k]
+                    a0 = vol * v0
+                    a1 = vol * v1
+                    a2 = vol * v2
+                    l00 += a0 * g0
+                    l01 += a0 * g1
+                    l02 += a0 * g2
+                    l10 += a1 * g0
+                    l11 += a1 * g1
+                    l12 += a1 * g2
+                    l20 += a2 * g0
+                    l21 += a2 * g1
+                    l22 += a2 * g2
+                    if corrected:
+                        # x_j - x_i = -dx
+                        b0 = -vol * dx0
+                        b1 = -vol * dx1
+                        b2 = -vol * dx2
+                        m00 += b0 * g0
+                        m01 += b0 * g1
+                        m02 += b0 * g2
+                        m10 += b1 * g0
+                        m11 += b1 * g1
+                        m12 += b1 * g2
+                        m20 += b2 * g0
+                        m21 += b2 * g1
+                        m22 += b2 * g2
+                if summation:
+                    density[i] = rho_sum
+                if corrected:
+                    # invert the dim x dim block; fall back to no correction when ill-conditioned
+                    ok = True
+                    i00 = i01 = i02 = i10 = i11 = i12 = i20 = i21 = i22 = 0.0
+                    if dim == 1:
+                        if abs(m00) > 1e-3:
+                            i00 = 1.0 / m00
+                        else:
+                            ok = False
+                    elif dim == 2:
+                        det = m00 * m11 - m01 * m10
+                        if det > 1e-3:
+                            i00 = m11 / det
+                            i11 = m00 / det
+                            i01 = -m01 / det
+                            i10 = -m10 / det
+                        else:
+                            ok = False
                     else:
-                        ok = False
-                elif dim == 2:
-                    det = m00 * m11 - m01 * m10
-                    if det > 1e-3:
-                        i00 = m11 / det
-                        i11 = m00 / det
-                        i01 = -m01 / det
-                        i10 = -m10 / det
-                    else:
-                        ok = False
-                else:
-                    det = (m00 * (m11 * m22 - m12 * m21) - m01 * (m10 * m22 - m12 * m20)
-                           + m02 * (m10 * m21 - m11 * m20))
-                    if det > 1e-3:
-                        i00 = (m11 * m22 - m12 * m21) / det
-                        i01 = (m02 * m21 - m01 * m22) / det
-                        i02 = (m01 * m12 - m02 * m11) / det
-                        i10 = (m12 * m20 - m10 * m22) / det
-                        i11 = (m00 * m22 - m02 * m20) / det
-                        i12 = (m02 * m10 - m00 * m12) / det
-                        i20 = (m10 * m21 - m11 * m20) / det
-                        i21 = (m01 * m20 - m00 * m21) / det
-                        i22 = (m00 * m11 - m01 * m10) / det
-                    else:
-                        ok = False
-                if ok:
-                    # L <- L M^-1
-                    c00 = l00 * i00 + l01 * i10 + l02 * i20
-                    c01 = l00 * i01 + l01 * i11 + l02 * i21
-                    c02 = l00 * i02 + l01 * i12 + l02 * i22
-                    c10 = l10 * i00 + l11 * i10 + l12 * i20
-                    c11 = l10 * i01 + l11 * i11 + l12 * i21
-                    c12 = l10 * i02 + l11 * i12 + l12 * i22
-                    c20 = l20 * i00 + l21 * i10 + l22 * i20
-                    c21 = l20 * i01 + l21 * i11 + l22 * i21
-                    c22 = l20 * i02 + l21 * i12 + l22 * i22
-                    l00, l01, l02 = c00, c01, c02
-                    l10, l11, l12 = c10, c11, c12
-                    l20, l21, l22 = c20, c21, c22
-            velocity_gradient_out[i, 0, 0] = l00
-            velocity_gradient_out[i, 0, 1] = l01
-            velocity_gradient_out[i, 0, 2] = l02
-            velocity_gradient_out[i, 1, 0] = l10
-            velocity_gradient_out[i, 1, 1] = l11
-            velocity_gradient_out[i, 1, 2] = l12
-            velocity_gradient_out[i, 2, 0] = l20
-            velocity_gradient_out[i, 2, 1] = l21
-            velocity_gradient_out[i, 2, 2] = l22
-            density_rate_out[i] = drho
-            divergence_out[i] = l00 + l11 + l22
-            c0 = l21 - l12
-            c1 = l02 - l20
-            c2 = l10 - l01
-            curl_out[i] = math.sqrt(c0 * c0 + c1 * c1 + c2 * c2)
-            pair_count_out[i] = pairs
+                        det = (m00 * (m11 * m22 - m12 * m21) - m01 * (m10 * m22 - m12 * m20)
+                               + m02 * (m10 * m21 - m11 * m20))
+                        if det > 1e-3:
+                            i00 = (m11 * m22 - m12 * m21) / det
+                            i01 = (m02 * m21 - m01 * m22) / det
+                            i02 = (m01 * m12 - m02 * m11) / det
+                            i10 = (m12 * m20 - m10 * m22) / det
+                            i11 = (m00 * m22 - m02 * m20) / det
+                            i12 = (m02 * m10 - m00 * m12) / det
+                            i20 = (m10 * m21 - m11 * m20) / det
+                            i21 = (m01 * m20 - m00 * m21) / det
+                            i22 = (m00 * m11 - m01 * m10) / det
+                        else:
+                            ok = False
+                    if ok:
+                        # L <- L M^-1
+                        c00 = l00 * i00 + l01 * i10 + l02 * i20
+                        c01 = l00 * i01 + l01 * i11 + l02 * i21
+                        c02 = l00 * i02 + l01 * i12 + l02 * i22
+                        c10 = l10 * i00 + l11 * i10 + l12 * i20
+                        c11 = l10 * i01 + l11 * i11 + l12 * i21
+                        c12 = l10 * i02 + l11 * i12 + l12 * i22
+                        c20 = l20 * i00 + l21 * i10 + l22 * i20
+                        c21 = l20 * i01 + l21 * i11 + l22 * i21
+                        c22 = l20 * i02 + l21 * i12 + l22 * i22
+                        l00, l01, l02 = c00, c01, c02
+                        l10, l11, l12 = c10, c11, c12
+                        l20, l21, l22 = c20, c21, c22
+                velocity_gradient_out[i, 0, 0] = l00
+                velocity_gradient_out[i, 0, 1] = l01
+                velocity_gradient_out[i, 0, 2] = l02
+                velocity_gradient_out[i, 1, 0] = l10
+                velocity_gradient_out[i, 1, 1] = l11
+                velocity_gradient_out[i, 1, 2] = l12
+                velocity_gradient_out[i, 2, 0] = l20
+                velocity_gradient_out[i, 2, 1] = l21
+                velocity_gradient_out[i, 2, 2] = l22
+                density_rate_out[i] = drho
+                divergence_out[i] = l00 + l11 + l22
+                c0 = l21 - l12
+                c1 = l02 - l20
+                c2 = l10 - l01
+                curl_out[i] = math.sqrt(c0 * c0 + c1 * c1 + c2 * c2)
+                pair_count_out[i] = pairs
 
     return solid_density_pass
 
 
-solid_density_pass = per_kernel(_make_solid_density_pass, parallel=True,
+#: solid_density_pass(kernel, summation, corrected, dim, position, ...): one compiled loop
+#: per kernel, density mode and gradient correction
+solid_density_pass = per_kernel(_make_solid_density_pass, n_flags=2, parallel=True,
                                 fastmath=PAIR_LOOP_FASTMATH)
 
 
@@ -239,6 +267,19 @@ def solid_particle_update(params, material_id, yield_model, density, pressure, s
                 stress_rate_out[i, a, b] = 2.0 * shear * strain + rot
 
 
+# rows of the force pass's scratch block after the kinematics (sph.scheme.gather)
+RHO, SPEED, VISCOSITY_FACTOR = N_KINEMATIC, N_KINEMATIC + 1, N_KINEMATIC + 2
+#: first of the six rows of sigma / rho^2 (xx, yy, zz, xy, xz, yz)
+SIGMA = N_KINEMATIC + 3
+N_FORCE_ROWS = SIGMA + 6
+#: with artificial stress: the particle spacing and the six components of R
+SPACING = N_FORCE_ROWS
+ART = SPACING + 1
+N_ARTIFICIAL_STRESS_ROWS = 7
+_ROW = np.array([0, 1, 2, 0, 0, 1])
+_COL = np.array([0, 1, 2, 1, 2, 2])
+
+
 def _make_solid_force_pass(kernel, use_artificial_stress):
     def solid_force_pass(dim, position, velocity, mass, smoothing_length, density,
                          effective_pressure, deviatoric_stress, longitudinal_speed, divergence,
@@ -275,100 +316,123 @@ def _make_solid_force_pass(kernel, use_artificial_stress):
             if use_switch:
                 balsara[i] *= viscosity_alpha[i] * inv_alpha
             spacing[i] = (mass[i] / density[i]) ** (1.0 / dim) if use_artificial_stress else 0.0
-        for a in prange(active.shape[0]):
-            i = active[a]
-            hi = smoothing_length[i]
-            rho_i = density[i]
-            s00 = sigma_over_rho2[i, 0]
-            s11 = sigma_over_rho2[i, 1]
-            s22 = sigma_over_rho2[i, 2]
-            s01 = sigma_over_rho2[i, 3]
-            s02 = sigma_over_rho2[i, 4]
-            s12 = sigma_over_rho2[i, 5]
-            ci = longitudinal_speed[i]
-            fi = balsara[i]
-            xi = position[i, 0]
-            yi = position[i, 1]
-            zi = position[i, 2]
-            vxi = velocity[i, 0]
-            vyi = velocity[i, 1]
-            vzi = velocity[i, 2]
-            ax = 0.0
-            ay = 0.0
-            az = 0.0
-            du = 0.0
-            vsig_max_bits = float_bits(ci)
-            for k in range(neighbour_count[i]):
-                j = neighbours[i, k]
-                dx = xi - position[j, 0]
-                dy = yi - position[j, 1]
-                dz = zi - position[j, 2]
-                r2 = dx * dx + dy * dy + dz * dz
-                h_ij = 0.5 * (hi + smoothing_length[j])
-                if r2 >= support2 * h_ij * h_ij:
-                    continue
-                r = math.sqrt(r2)
-                inv_h = 1.0 / h_ij
-                w, f = kernel_value_and_gradient_factor(kernel, dim, r, inv_h)
-                gx = f * dx
-                gy = f * dy
-                gz = f * dz
-                vx = vxi - velocity[j, 0]
-                vy = vyi - velocity[j, 1]
-                vz = vzi - velocity[j, 2]
-                vdotx = vx * dx + vy * dy + vz * dz
-                cj = longitudinal_speed[j]
-                # branch-free (zero for receding pairs), so that the loop vectorises
-                visc, mu = viscosity_pair(vdotx, r2, h_ij, 0.5 * (ci + cj),
-                                          0.5 * (rho_i + density[j]), av_alpha, av_beta)
-                visc *= 0.5 * (fi + balsara[j])
-                vsig = ci + cj - 3.0 * min(vdotx, 0.0) / max(r, 1e-300)
-                t00 = s00 + sigma_over_rho2[j, 0] - visc
-                t11 = s11 + sigma_over_rho2[j, 1] - visc
-                t22 = s22 + sigma_over_rho2[j, 2] - visc
-                t01 = s01 + sigma_over_rho2[j, 3]
-                t02 = s02 + sigma_over_rho2[j, 4]
-                t12 = s12 + sigma_over_rho2[j, 5]
-                # energy: own stress (-sigma_i/rho_i^2 v_ij . dW) plus half the viscous work
-                own = (s00 * vx * gx + s11 * vy * gy + s22 * vz * gz
-                       + s01 * (vx * gy + vy * gx) + s02 * (vx * gz + vz * gx)
-                       + s12 * (vy * gz + vz * gy))
-                e_extra = 0.5 * visc * (vx * gx + vy * gy + vz * gz)
-                if use_artificial_stress:
-                    spacing_ij = 0.5 * (spacing[i] + spacing[j])
-                    w_ratio = w / kernel_value(kernel, dim, spacing_ij, h_ij)
-                    if artificial_stress_exponent == 4.0:
-                        # the usual n = 4 (Monaghan 2000): two products instead of pow()
-                        fn = w_ratio * w_ratio
-                        fn *= fn
-                    else:
-                        fn = w_ratio ** artificial_stress_exponent
-                    r00 = (artificial_stress[i, 0, 0] + artificial_stress[j, 0, 0]) * fn
-                    r11 = (artificial_stress[i, 1, 1] + artificial_stress[j, 1, 1]) * fn
-                    r22 = (artificial_stress[i, 2, 2] + artificial_stress[j, 2, 2]) * fn
-                    r01 = (artificial_stress[i, 0, 1] + artificial_stress[j, 0, 1]) * fn
-                    r02 = (artificial_stress[i, 0, 2] + artificial_stress[j, 0, 2]) * fn
-                    r12 = (artificial_stress[i, 1, 2] + artificial_stress[j, 1, 2]) * fn
-                    t00 += r00
-                    t11 += r11
-                    t22 += r22
-                    t01 += r01
-                    t02 += r02
-                    t12 += r12
-                    e_extra -= 0.5 * (r00 * vx * gx + r11 * vy * gy + r22 * vz * gz
-                                      + r01 * (vx * gy + vy * gx) + r02 * (vx * gz + vz * gx)
-                                      + r12 * (vy * gz + vz * gy))
-                mj = mass[j]
-                ax += mj * (t00 * gx + t01 * gy + t02 * gz)
-                ay += mj * (t01 * gx + t11 * gy + t12 * gz)
-                az += mj * (t02 * gx + t12 * gy + t22 * gz)
-                du += mj * (-own + e_extra)
-                vsig_max_bits = max(vsig_max_bits, float_bits(vsig))
-            acceleration_out[i, 0] = ax
-            acceleration_out[i, 1] = ay
-            acceleration_out[i, 2] = az
-            energy_rate_out[i] = du
-            signal_speed_out[i] = bits_float(vsig_max_bits)
+        n_active = active.shape[0]
+        n_tasks = (n_active + PARTICLES_PER_TASK - 1) // PARTICLES_PER_TASK
+        n_rows = N_FORCE_ROWS + (N_ARTIFICIAL_STRESS_ROWS if use_artificial_stress else 0)
+        for task in prange(n_tasks):
+            # scratch block of the two-stage loop (sph.scheme.gather)
+            nbr = np.empty((n_rows, neighbours.shape[1]))
+            for a in range(task * PARTICLES_PER_TASK, min((task + 1) * PARTICLES_PER_TASK,
+                                                          n_active)):
+                i = active[a]
+                count = neighbour_count[i]
+                gather_kinematics(nbr, neighbours, i, count, position, velocity,
+                                  smoothing_length, mass)
+                for k in range(count):
+                    j = neighbours[i, k]
+                    nbr[RHO, k] = density[j]
+                    nbr[SPEED, k] = longitudinal_speed[j]
+                    nbr[VISCOSITY_FACTOR, k] = balsara[j]
+                    for c in range(6):
+                        nbr[SIGMA + c, k] = sigma_over_rho2[j, c]
+                    if use_artificial_stress:
+                        nbr[SPACING, k] = spacing[j]
+                        for c in range(6):
+                            nbr[ART + c, k] = artificial_stress[j, _ROW[c], _COL[c]]
+                hi = smoothing_length[i]
+                rho_i = density[i]
+                s00 = sigma_over_rho2[i, 0]
+                s11 = sigma_over_rho2[i, 1]
+                s22 = sigma_over_rho2[i, 2]
+                s01 = sigma_over_rho2[i, 3]
+                s02 = sigma_over_rho2[i, 4]
+                s12 = sigma_over_rho2[i, 5]
+                ci = longitudinal_speed[i]
+                fi = balsara[i]
+                xi = position[i, 0]
+                yi = position[i, 1]
+                zi = position[i, 2]
+                vxi = velocity[i, 0]
+                vyi = velocity[i, 1]
+                vzi = velocity[i, 2]
+                ax = 0.0
+                ay = 0.0
+                az = 0.0
+                du = 0.0
+                vsig_max_bits = float_bits(ci)
+                for k in range(count):
+                    dx = xi - nbr[X, k]
+                    dy = yi - nbr[Y, k]
+                    dz = zi - nbr[Z, k]
+                    r2 = dx * dx + dy * dy + dz * dz
+                    h_ij = 0.5 * (hi + nbr[H, k])
+                    # the support test as a select: a candidate beyond it (the skin of a
+                    # reused list) gets a zero gradient, so it adds nothing
+                    inside = r2 < support2 * h_ij * h_ij
+                    r = math.sqrt(r2)
+                    inv_h = 1.0 / h_ij
+                    w, f = kernel_value_and_gradient_factor(kernel, dim, r, inv_h)
+                    f = f if inside else 0.0
+                    gx = f * dx
+                    gy = f * dy
+                    gz = f * dz
+                    vx = vxi - nbr[VX, k]
+                    vy = vyi - nbr[VY, k]
+                    vz = vzi - nbr[VZ, k]
+                    vdotx = vx * dx + vy * dy + vz * dz
+                    cj = nbr[SPEED, k]
+                    # branch-free (zero for receding pairs), so that the loop vectorises
+                    visc, mu = viscosity_pair(vdotx, r2, h_ij, 0.5 * (ci + cj),
+                                              0.5 * (rho_i + nbr[RHO, k]), av_alpha, av_beta)
+                    visc *= 0.5 * (fi + nbr[VISCOSITY_FACTOR, k])
+                    vsig = ci + cj - 3.0 * min(vdotx, 0.0) / max(r, 1e-300)
+                    vsig = vsig if inside else 0.0
+                    t00 = s00 + nbr[SIGMA, k] - visc
+                    t11 = s11 + nbr[SIGMA + 1, k] - visc
+                    t22 = s22 + nbr[SIGMA + 2, k] - visc
+                    t01 = s01 + nbr[SIGMA + 3, k]
+                    t02 = s02 + nbr[SIGMA + 4, k]
+                    t12 = s12 + nbr[SIGMA + 5, k]
+                    # energy: own stress (-sigma_i/rho_i^2 v_ij . dW) plus half the viscous work
+                    own = (s00 * vx * gx + s11 * vy * gy + s22 * vz * gz
+                           + s01 * (vx * gy + vy * gx) + s02 * (vx * gz + vz * gx)
+                           + s12 * (vy * gz + vz * gy))
+                    e_extra = 0.5 * visc * (vx * gx + vy * gy + vz * gz)
+                    if use_artificial_stress:
+                        spacing_ij = 0.5 * (spacing[i] + nbr[SPACING, k])
+                        w_ratio = w / kernel_value(kernel, dim, spacing_ij, h_ij)
+                        if artificial_stress_exponent == 4.0:
+                            # the usual n = 4 (Monaghan 2000): two products instead of pow()
+                            fn = w_ratio * w_ratio
+                            fn *= fn
+                        else:
+                            fn = w_ratio ** artificial_stress_exponent
+                        r00 = (artificial_stress[i, 0, 0] + nbr[ART, k]) * fn
+                        r11 = (artificial_stress[i, 1, 1] + nbr[ART + 1, k]) * fn
+                        r22 = (artificial_stress[i, 2, 2] + nbr[ART + 2, k]) * fn
+                        r01 = (artificial_stress[i, 0, 1] + nbr[ART + 3, k]) * fn
+                        r02 = (artificial_stress[i, 0, 2] + nbr[ART + 4, k]) * fn
+                        r12 = (artificial_stress[i, 1, 2] + nbr[ART + 5, k]) * fn
+                        t00 += r00
+                        t11 += r11
+                        t22 += r22
+                        t01 += r01
+                        t02 += r02
+                        t12 += r12
+                        e_extra -= 0.5 * (r00 * vx * gx + r11 * vy * gy + r22 * vz * gz
+                                          + r01 * (vx * gy + vy * gx) + r02 * (vx * gz + vz * gx)
+                                          + r12 * (vy * gz + vz * gy))
+                    mj = nbr[MASS, k]
+                    ax += mj * (t00 * gx + t01 * gy + t02 * gz)
+                    ay += mj * (t01 * gx + t11 * gy + t12 * gz)
+                    az += mj * (t02 * gx + t12 * gy + t22 * gz)
+                    du += mj * (-own + e_extra)
+                    vsig_max_bits = max(vsig_max_bits, float_bits(vsig))
+                acceleration_out[i, 0] = ax
+                acceleration_out[i, 1] = ay
+                acceleration_out[i, 2] = az
+                energy_rate_out[i] = du
+                signal_speed_out[i] = bits_float(vsig_max_bits)
 
     return solid_force_pass
 
@@ -444,7 +508,8 @@ class SolidScheme:
     def density_pass(self, sim):
         p = sim.particles
         nb = sim.neighbours
-        solid_density_pass(sim.kernel, sim.dim, sim.density_mode, self.corrected, p.position,
+        solid_density_pass(sim.kernel, sim.density_mode == fluid.DENSITY_SUMMATION,
+                           self.corrected, sim.dim, p.position,
                            p.velocity, p.mass, p.smoothing_length, p.density, nb.neighbours,
                            nb.neighbour_count, sim.density_rate, sim.arrays["velocity_gradient"],
                            sim.divergence, sim.curl, sim.pair_count, sim.active)

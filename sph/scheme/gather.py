@@ -1,0 +1,52 @@
+"""Neighbour gather: the pair loops run in two stages, so that their arithmetic vectorises.
+
+A gather-form pair loop reads each neighbour's fields through its index,
+``position[neighbours[i, k], 0]``. LLVM does not vectorise such a loop on the CPUs this
+code runs on (the indirect loads would need gather instructions its cost model rejects,
+and the support test is a branch), so every pair was evaluated with scalar arithmetic,
+square root and divisions included (checked in the generated assembly: ``vsqrtsd``, no
+``vsqrtpd``).
+
+Each pass therefore handles particle ``i`` in two stages:
+
+1. **gather**: copy the fields the pass needs of i's candidates into a contiguous
+   scratch block ``nbr[field, k]`` (one row a field, one column a candidate);
+2. **evaluate**: one loop over ``k`` with no indirect access and no branch: the support
+   test ``r_ij < SUPPORT h_ij`` becomes a select that zeroes the kernel gradient (and the
+   other per-pair terms) of the candidates outside it, so the loop is a straight
+   sequence of vector instructions with reductions into scalars (the fast-math flags of
+   :data:`sph.kernels.PAIR_LOOP_FASTMATH` allow their reassociation).
+
+The scratch block is allocated once per parallel task of :data:`PARTICLES_PER_TASK`
+particles and reused for each of them; every task writes only its own particles' rows
+of the outputs, so the loops stay race-free gathers. The sums are those of the one-stage
+loop in another order (round-off only), and they do not depend on the thread count.
+Measured on the Fig. 4-like impact at 1e4 particles: the solid density pass 2.3x and the
+force pass ~2x faster (benchmarks/core/README.md, "Two-stage pair loops").
+"""
+from __future__ import annotations
+
+from numba import njit
+
+#: particles handled by one parallel task (they share one scratch block)
+PARTICLES_PER_TASK = 64
+
+# rows of the scratch block shared by every pass: the neighbour's kinematics
+X, Y, Z, VX, VY, VZ, H, MASS = range(8)
+#: rows filled by :func:`gather_kinematics`
+N_KINEMATIC = 8
+
+
+@njit(cache=True, inline="always")
+def gather_kinematics(nbr, neighbours, i, count, position, velocity, smoothing_length, mass):
+    """Rows X..MASS of ``nbr`` for the first ``count`` candidates of particle ``i``."""
+    for k in range(count):
+        j = neighbours[i, k]
+        nbr[X, k] = position[j, 0]
+        nbr[Y, k] = position[j, 1]
+        nbr[Z, k] = position[j, 2]
+        nbr[VX, k] = velocity[j, 0]
+        nbr[VY, k] = velocity[j, 1]
+        nbr[VZ, k] = velocity[j, 2]
+        nbr[H, k] = smoothing_length[j]
+        nbr[MASS, k] = mass[j]
