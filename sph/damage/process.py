@@ -72,8 +72,9 @@ def damage_cuberoot_rates(params, damage_model, material_id, slot, flaw_offsets,
                           deviatoric_stress, has_stress, pressure, effective_pressure,
                           has_effective_pressure, density, distention, has_porosity,
                           smoothing_length, damage, active_max, rate_out, strain_out):
-    """``d D^(1/3)/dt`` of every particle (1/s) and its local tensile strain; updates the
-    history ``active_max`` (largest number of flaws activated so far)."""
+    """``d D^(1/3)/dt`` of every particle (1/s) and its local tensile strain (0 where
+    D = 1: not evaluated); updates the history ``active_max`` (largest number of flaws
+    activated so far)."""
     n = density.shape[0]
     zero = np.zeros((3, 3))
     for i in prange(n):
@@ -83,6 +84,14 @@ def damage_cuberoot_rates(params, damage_model, material_id, slot, flaw_offsets,
             strain_out[i] = 0.0
             continue
         d = damage[i]
+        if d >= 1.0:
+            # fully damaged: the rate is zero (damage_rate) and, as damage never heals, the
+            # flaw history no longer matters (D = 1 was reached with every flaw active), so
+            # the principal stress and the flaw count are skipped; the strain is not
+            # evaluated (0). Most of an impact's target is here after a few crossing times.
+            rate_out[i] = 0.0
+            strain_out[i] = 0.0
+            continue
         if has_effective_pressure:
             p_eff = effective_pressure[i]
         else:

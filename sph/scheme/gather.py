@@ -21,8 +21,10 @@ The scratch block is allocated once per parallel task of :data:`PARTICLES_PER_TA
 particles and reused for each of them; every task writes only its own particles' rows
 of the outputs, so the loops stay race-free gathers. The sums are those of the one-stage
 loop in another order (round-off only), and they do not depend on the thread count.
-Measured on the Fig. 4-like impact at 1e4 particles: the solid density pass 2.3x and the
-force pass ~2x faster (benchmarks/core/README.md, "Two-stage pair loops").
+Measured on the issue-24 basalt impact at 1e4 particles (mid-contact state, one thread):
+the solid density pass 2.7x and the force pass 1.8x faster than the one-stage loops
+(``benchmarks/core/pair_loops.json``; the whole collision in
+``benchmarks/impact/README.md``).
 """
 from __future__ import annotations
 

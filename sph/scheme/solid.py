@@ -72,8 +72,8 @@ def _make_solid_density_pass(kernel, summation, corrected):
         (no per-particle allocation inside the parallel loop). ``summation`` (density by
         summation rather than continuity) and ``corrected`` (the Randles & Libersky
         correction) are compile-time constants, so a run without them does not pay for
-        the kernel value, the density sum or the moment matrix (measured on the Fig. 4-like
-        impact: benchmarks/core/README.md).
+        the kernel value, the density sum or the moment matrix (the impacts use neither:
+        the pass took 19 % less time without them, benchmarks/core/pair_loops.json).
         """
         support2 = SUPPORT * SUPPORT
         n_active = active.shape[0]
