@@ -22,7 +22,7 @@ particles and reused for each of them; every task writes only its own particles'
 of the outputs, so the loops stay race-free gathers. The sums are those of the one-stage
 loop in another order (round-off only), and they do not depend on the thread count.
 Measured on the issue-24 basalt impact at 1e4 particles (mid-contact state, one thread):
-the solid density pass 2.7x and the force pass 1.8x faster than the one-stage loops
+the solid density pass 2.9x and the force pass 1.7x faster than the one-stage loops
 (``benchmarks/core/pair_loops.json``; the whole collision in
 ``benchmarks/impact/README.md``).
 """
