@@ -24,6 +24,8 @@ import tempfile
 import time
 
 HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, os.path.dirname(HERE))      # benchmarks/: bench_machine
+from bench_machine import cpu_model  # noqa: E402
 ROOT = os.path.dirname(os.path.dirname(HERE))
 
 CHILD = r"""
@@ -53,14 +55,6 @@ print(json.dumps({"n": int(sim.particles.n), "t": float(sim.time),
                   "candidates": int(sim.neighbours.neighbour_count.sum()),
                   "pairs": int(sim.pair_count.sum()), "density_s": d, "force_s": f}))
 """
-
-
-def _cpu() -> str:
-    out = subprocess.run(["lscpu"], capture_output=True, text=True).stdout
-    for line in out.splitlines():
-        if line.startswith("Model name"):
-            return line.split(":", 1)[1].strip()
-    return platform.processor()
 
 
 def main(argv=None) -> int:
@@ -115,7 +109,7 @@ def main(argv=None) -> int:
                           "candidates_per_particle": c / sel[0]["n"],
                           "pairs_per_particle": sel[0]["pairs"] / sel[0]["n"]})
     result = {"benchmark": "pair loops on a mid-impact state",
-              "machine": {"cpu": _cpu(), "nproc": os.cpu_count(),
+              "machine": {"cpu": cpu_model(), "nproc": os.cpu_count(),
                           "python": platform.python_version()},
               "date": time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime()),
               "method": "fresh process per commit and thread count, commits alternating, "

@@ -33,6 +33,8 @@ import tempfile
 import time
 
 HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, os.path.dirname(HERE))      # benchmarks/: bench_machine
+from bench_machine import cpu_model  # noqa: E402
 ROOT = os.path.dirname(os.path.dirname(HERE))
 T_END = 17.25
 SETS = ["impact.target_type=basalt_intact", "impact.target_radius=10000",
@@ -44,17 +46,6 @@ CONFIGS = {  # name: (our gravity, our gravity.substeps, OpenSPH --gravity, --gr
     "gravity_defaults": (True, 4, 1, 0.0),
     "gravity_matched": (True, 4, 1, 0.25),
 }
-
-
-def _cpu() -> str:
-    try:
-        out = subprocess.run(["lscpu"], capture_output=True, text=True).stdout
-        for line in out.splitlines():
-            if line.startswith("Model name"):
-                return line.split(":", 1)[1].strip()
-    except OSError:
-        pass
-    return platform.processor()
 
 
 def _peak_rss_mb(cmd, env):
@@ -138,7 +129,7 @@ def main(argv=None) -> int:
                           "steps_opensph": a["steps"], "steps_ours": b["steps"],
                           "rss_opensph_mb": a["peak_rss_mb"], "rss_ours_mb": b["peak_rss_mb"]})
     result = {"benchmark": "whole collision beside OpenSPH (issue 24)",
-              "machine": {"cpu": _cpu(), "nproc": os.cpu_count(),
+              "machine": {"cpu": cpu_model(), "nproc": os.cpu_count(),
                           "python": platform.python_version()},
               "date": time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime()),
               "our_commit": commit, "t_end_s": T_END, "scene_overrides": SETS,

@@ -31,8 +31,8 @@ from numba import njit, prange
 
 from sph.scheme.artificial_conductivity import conduction_pair
 from sph.scheme.artificial_viscosity import balsara_factor, viscosity_pair
-from sph.scheme.gather import (H, MASS, N_KINEMATIC, PARTICLES_PER_TASK, VX, VY, VZ, X, Y, Z,
-                               gather_kinematics)
+from sph.scheme.gather import (H, MASS, N_KINEMATIC, VX, VY, VZ, X, Y, Z, gather_kinematics,
+                               n_tasks, task_particles)
 from sph.kernels import (PAIR_LOOP_FASTMATH, SUPPORT, kernel_gradient_factor, kernel_value,
                       kernel_value_and_gradient_factor, per_kernel)
 from sph.numerics import bits_float, float_bits
@@ -74,13 +74,12 @@ def _make_fluid_density_pass(kernel, use_grad_h):
         """
         support2 = SUPPORT * SUPPORT
         n_active = active.shape[0]
-        n_tasks = (n_active + PARTICLES_PER_TASK - 1) // PARTICLES_PER_TASK
         n_rows = N_KINEMATIC + (2 if use_grad_h else 0)
-        for task in prange(n_tasks):
+        for task in prange(n_tasks(n_active)):
             # scratch block of the two-stage loop (sph.scheme.gather)
             nbr = np.empty((n_rows, neighbours.shape[1]))
-            for a in range(task * PARTICLES_PER_TASK, min((task + 1) * PARTICLES_PER_TASK,
-                                                          n_active)):
+            first, end = task_particles(task, n_active)
+            for a in range(first, end):
                 i = active[a]
                 count = neighbour_count[i]
                 gather_kinematics(nbr, neighbours, i, count, position, velocity,
@@ -196,13 +195,12 @@ def _make_fluid_force_pass(kernel, use_conductivity):
             if use_switch:
                 balsara[i] *= viscosity_alpha[i] * inv_alpha
         n_active = active.shape[0]
-        n_tasks = (n_active + PARTICLES_PER_TASK - 1) // PARTICLES_PER_TASK
         n_rows = N_FLUID_FORCE_ROWS + (2 if use_conductivity else 0)
-        for task in prange(n_tasks):
+        for task in prange(n_tasks(n_active)):
             # scratch block of the two-stage loop (sph.scheme.gather)
             nbr = np.empty((n_rows, neighbours.shape[1]))
-            for a in range(task * PARTICLES_PER_TASK, min((task + 1) * PARTICLES_PER_TASK,
-                                                          n_active)):
+            first, end = task_particles(task, n_active)
+            for a in range(first, end):
                 i = active[a]
                 count = neighbour_count[i]
                 gather_kinematics(nbr, neighbours, i, count, position, velocity,

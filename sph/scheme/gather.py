@@ -40,6 +40,19 @@ N_KINEMATIC = 8
 
 
 @njit(cache=True, inline="always")
+def n_tasks(n_active):
+    """Parallel tasks of :data:`PARTICLES_PER_TASK` particles for ``n_active`` particles."""
+    return (n_active + PARTICLES_PER_TASK - 1) // PARTICLES_PER_TASK
+
+
+@njit(cache=True, inline="always")
+def task_particles(task, n_active):
+    """(first, end): the positions in the active list of task ``task``'s particles."""
+    first = task * PARTICLES_PER_TASK
+    return first, min(first + PARTICLES_PER_TASK, n_active)
+
+
+@njit(cache=True, inline="always")
 def gather_kinematics(nbr, neighbours, i, count, position, velocity, smoothing_length, mass):
     """Rows X..MASS of ``nbr`` for the first ``count`` candidates of particle ``i``."""
     for k in range(count):

@@ -42,8 +42,8 @@ from numba import njit, prange
 from sph.scheme import fluid
 from sph.scheme.artificial_stress import artificial_stress_tensors
 from sph.scheme.artificial_viscosity import balsara_factor, viscosity_pair
-from sph.scheme.gather import (H, MASS, N_KINEMATIC, PARTICLES_PER_TASK, VX, VY, VZ, X, Y, Z,
-                               gather_kinematics)
+from sph.scheme.gather import (H, MASS, N_KINEMATIC, VX, VY, VZ, X, Y, Z, gather_kinematics,
+                               n_tasks, task_particles)
 from sph.kernels import (PAIR_LOOP_FASTMATH, SUPPORT, kernel_value,
                       kernel_value_and_gradient_factor, per_kernel)
 from sph.numerics import bits_float, float_bits
@@ -77,12 +77,11 @@ def _make_solid_density_pass(kernel, summation, corrected):
         """
         support2 = SUPPORT * SUPPORT
         n_active = active.shape[0]
-        n_tasks = (n_active + PARTICLES_PER_TASK - 1) // PARTICLES_PER_TASK
-        for task in prange(n_tasks):
+        for task in prange(n_tasks(n_active)):
             # scratch block of the two-stage loop (sph.scheme.gather)
             nbr = np.empty((N_KINEMATIC + 1, neighbours.shape[1]))
-            for a in range(task * PARTICLES_PER_TASK, min((task + 1) * PARTICLES_PER_TASK,
-                                                          n_active)):
+            first, end = task_particles(task, n_active)
+            for a in range(first, end):
                 i = active[a]
                 count = neighbour_count[i]
                 gather_kinematics(nbr, neighbours, i, count, position, velocity,
@@ -317,13 +316,12 @@ def _make_solid_force_pass(kernel, use_artificial_stress):
                 balsara[i] *= viscosity_alpha[i] * inv_alpha
             spacing[i] = (mass[i] / density[i]) ** (1.0 / dim) if use_artificial_stress else 0.0
         n_active = active.shape[0]
-        n_tasks = (n_active + PARTICLES_PER_TASK - 1) // PARTICLES_PER_TASK
         n_rows = N_FORCE_ROWS + (N_ARTIFICIAL_STRESS_ROWS if use_artificial_stress else 0)
-        for task in prange(n_tasks):
+        for task in prange(n_tasks(n_active)):
             # scratch block of the two-stage loop (sph.scheme.gather)
             nbr = np.empty((n_rows, neighbours.shape[1]))
-            for a in range(task * PARTICLES_PER_TASK, min((task + 1) * PARTICLES_PER_TASK,
-                                                          n_active)):
+            first, end = task_particles(task, n_active)
+            for a in range(first, end):
                 i = active[a]
                 count = neighbour_count[i]
                 gather_kinematics(nbr, neighbours, i, count, position, velocity,
