@@ -114,14 +114,13 @@ def _make_fluid_density_pass(kernel, use_grad_h):
                     dz = zi - nbr[Z, k]
                     r2 = dx * dx + dy * dy + dz * dz
                     h_ij = 0.5 * (hi + nbr[H, k])
-                    # the support test as a select: a candidate beyond it (the skin of a reused
-                    # list) gets zero weight and gradient
+                    # no branch on the support: beyond it (the skin of a reused list) both
+                    # kernels and their gradients are exactly zero, so such a candidate adds
+                    # nothing; the test only counts the pairs
                     inside = r2 < support2 * h_ij * h_ij
                     pairs += 1 if inside else 0
                     r = math.sqrt(r2)
                     w, f = kernel_value_and_gradient_factor(kernel, dim, r, 1.0 / h_ij)
-                    w = w if inside else 0.0
-                    f = f if inside else 0.0
                     mj = nbr[MASS, k]
                     # accumulated in either mode: a branch on the mode here stops LLVM from
                     # vectorising the loop
@@ -239,12 +238,12 @@ def _make_fluid_force_pass(kernel, use_conductivity):
                     dz = zi - nbr[Z, k]
                     r2 = dx * dx + dy * dy + dz * dz
                     h_ij = 0.5 * (hi + nbr[H, k])
-                    # the support test as a select: a candidate beyond it (the skin of a reused
-                    # list) gets a zero gradient, so it adds nothing
+                    # no branch on the support: beyond it (the skin of a reused list) the
+                    # kernel gradient is exactly zero, so such a candidate adds nothing; the
+                    # test (a select) only keeps it out of the signal speed
                     inside = r2 < support2 * h_ij * h_ij
                     r = math.sqrt(r2)
                     f = kernel_gradient_factor(kernel, dim, r, 1.0 / h_ij)
-                    f = f if inside else 0.0
                     gx = f * dx
                     gy = f * dy
                     gz = f * dz

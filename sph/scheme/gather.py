@@ -11,10 +11,12 @@ Each pass therefore handles particle ``i`` in two stages:
 
 1. **gather**: copy the fields the pass needs of i's candidates into a contiguous
    scratch block ``nbr[field, k]`` (one row a field, one column a candidate);
-2. **evaluate**: one loop over ``k`` with no indirect access and no branch: the support
-   test ``r_ij < SUPPORT h_ij`` becomes a select that zeroes the kernel gradient (and the
-   other per-pair terms) of the candidates outside it, so the loop is a straight
-   sequence of vector instructions with reductions into scalars (the fast-math flags of
+2. **evaluate**: one loop over ``k`` with no indirect access and no branch. A candidate
+   beyond the support ``r_ij < SUPPORT h_ij`` (the skin of a reused list) needs no test:
+   both kernels and their gradients are exactly zero there (``max(..., 0)`` pieces,
+   :mod:`sph.kernels`), so it adds nothing; the test survives only as a select in the
+   pair count and the signal speed. The loop is a straight sequence of vector
+   instructions with reductions into scalars (the fast-math flags of
    :data:`sph.kernels.PAIR_LOOP_FASTMATH` allow their reassociation).
 
 The scratch block is allocated once per parallel task of :data:`PARTICLES_PER_TASK`

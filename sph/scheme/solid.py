@@ -108,18 +108,18 @@ def _make_solid_density_pass(kernel, summation, corrected):
                     dx2 = zi - nbr[Z, k]
                     r2 = dx0 * dx0 + dx1 * dx1 + dx2 * dx2
                     h_ij = 0.5 * (hi + nbr[H, k])
-                    # the support test as a select (no branch): candidates beyond it (the
-                    # skin of a reused list) get a zero gradient and weight
+                    # no branch on the support: beyond it (the skin of a reused list) both
+                    # kernels and their gradients are exactly zero, so such a candidate adds
+                    # nothing; the test only counts the pairs
                     inside = r2 < support2 * h_ij * h_ij
                     pairs += 1 if inside else 0
                     r = math.sqrt(r2)
                     w, f = kernel_value_and_gradient_factor(kernel, dim, r, 1.0 / h_ij)
-                    f = f if inside else 0.0
                     mj = nbr[MASS, k]
                     # compile-time switches: a branch on a run-time mode here stops LLVM
                     # from vectorising the loop
                     if summation:
-                        rho_sum += mj * (w if inside else 0.0)
+                        rho_sum += mj * w
                     g0 = f * dx0
                     g1 = f * dx1
                     g2 = f * dx2
@@ -364,13 +364,13 @@ def _make_solid_force_pass(kernel, use_artificial_stress):
                     dz = zi - nbr[Z, k]
                     r2 = dx * dx + dy * dy + dz * dz
                     h_ij = 0.5 * (hi + nbr[H, k])
-                    # the support test as a select: a candidate beyond it (the skin of a
-                    # reused list) gets a zero gradient, so it adds nothing
+                    # no branch on the support: beyond it (the skin of a reused list) the
+                    # kernel gradient is exactly zero, so such a candidate adds nothing; the
+                    # test (a select) only keeps it out of the signal speed
                     inside = r2 < support2 * h_ij * h_ij
                     r = math.sqrt(r2)
                     inv_h = 1.0 / h_ij
                     w, f = kernel_value_and_gradient_factor(kernel, dim, r, inv_h)
-                    f = f if inside else 0.0
                     gx = f * dx
                     gy = f * dy
                     gz = f * dz
