@@ -489,18 +489,62 @@ def _skin_violations(position, smoothing_length, position_at_build, reach_at_bui
 
 
 @njit(cache=True)
-def _halo(repaired, is_repaired, neighbours, neighbour_count):
-    """Flags of the particles in the (new) lists of the ``repaired`` ones that were not
-    repaired themselves: the lists that may now lack a repaired particle. Serial: it flags
-    other particles."""
-    halo = np.zeros(is_repaired.shape[0], dtype=np.bool_)
+def _incoming(repaired, is_repaired, neighbours, neighbour_count):
+    """For every particle j that the new list of a repaired particle i holds and that was
+    not repaired itself: the repaired i's, as a compressed table (``start[j]`` to
+    ``start[j + 1]`` in ``source``), in the order of ``repaired``. Serial: it sorts pairs by
+    their other particle, O(repaired x neighbours)."""
+    n = is_repaired.shape[0]
+    start = np.zeros(n + 1, dtype=np.int64)
     for k in range(repaired.shape[0]):
         b = repaired[k]
         for m in range(neighbour_count[b]):
             j = neighbours[b, m]
             if not is_repaired[j]:
-                halo[j] = True
-    return halo
+                start[j + 1] += 1
+    for j in range(n):
+        start[j + 1] += start[j]
+    source = np.empty(start[n], dtype=np.int32)
+    filled = start[:n].copy()
+    for k in range(repaired.shape[0]):
+        b = repaired[k]
+        for m in range(neighbour_count[b]):
+            j = neighbours[b, m]
+            if not is_repaired[j]:
+                source[filled[j]] = b
+                filled[j] += 1
+    return start, source
+
+
+@njit(cache=True, parallel=True)
+def _insert_incoming(start, source, neighbours, neighbour_count, capacity):
+    """Append to each list the repaired particles that now reach it and it does not hold
+    yet (gather: iteration j writes only j's list); the number of lists that would exceed
+    ``capacity`` (then the caller rebuilds all)."""
+    n = neighbour_count.shape[0]
+    full = 0
+    for j in prange(n):
+        if start[j] == start[j + 1]:
+            continue
+        count = neighbour_count[j]
+        over = 0
+        for s in range(start[j], start[j + 1]):
+            b = source[s]
+            held = False
+            for m in range(count):
+                if neighbours[j, m] == b:
+                    held = True
+                    break
+            if held:
+                continue
+            if count < capacity:
+                neighbours[j, count] = b
+                count += 1
+            else:
+                over = 1
+        neighbour_count[j] = count
+        full += over
+    return full
 
 
 class NeighbourList:
@@ -517,10 +561,13 @@ class NeighbourList:
     their skin -- the usual case: an impactor, a shocked region, a free surface, a spalling
     layer -- their lists are *repaired* instead of rebuilding all N: each gets a new record
     (position, reach) and a new list, searched on a cell grid of every particle's record;
-    then the lists of their new neighbours (the halo, :func:`_halo`) are searched afresh
-    too, so those that lacked a repaired particle now hold it. Both are gather passes
-    (:func:`_fill_neighbours` with its ``wanted`` flags), parallel, each writing only its
-    own particle's list. Invariant kept by builds and repairs: if
+    the search is a gather pass (:func:`_fill_neighbours` with its ``wanted`` flags),
+    parallel, each iteration writing only its own particle's list. Since the pair test is
+    symmetric, the other lists that must now hold a repaired particle are exactly those its
+    new list names (the halo): it is appended to each of them that lacks it
+    (:func:`_incoming`, :func:`_insert_incoming`, again a gather over the halo's lists),
+    which is a third of the cost of searching the halo's lists afresh. Invariant kept by
+    builds and repairs: if
     ``|x_i,rec - x_j,rec| < reach_i + reach_j`` then j is in i's list and i in j's, once
     (a list not searched again may keep a particle that has since moved away: the lists
     are supersets, which the SPH loops filter by distance). Reordering the particles
@@ -574,8 +621,8 @@ class NeighbourList:
 
     def _repair(self, which: np.ndarray, position: np.ndarray, smoothing_length: np.ndarray
                 ) -> bool:
-        """New records and lists for the particles ``which``, new lists for their halo
-        (class docstring); False if a list would overflow its capacity (then the caller
+        """New records and lists for the particles ``which``, appended to the lists of
+        their halo (class docstring); False if a list would overflow its capacity (then the caller
         rebuilds all, which widens the lists)."""
         which = np.ascontiguousarray(which, dtype=np.int64)
         self._position_at_build[which] = position
@@ -591,10 +638,13 @@ class NeighbourList:
         if which.size and int(self.neighbour_count[which].max()) > self.capacity:
             self._valid = False
             return False
-        halo = _halo(which, is_repaired, self.neighbours, self.neighbour_count)
-        _fill_neighbours(records, reach, self._dim, *cells, 1.0, self.neighbours,
-                         self.neighbour_count, halo)
-        if halo.any() and int(self.neighbour_count[halo].max()) > self.capacity:
+        # the pair test is symmetric, so the lists that must now hold a repaired particle
+        # are exactly those its new list names: append it there (where not held already)
+        # instead of searching those lists afresh, which cost three times the repair itself
+        # (the halo is ~3x the repaired set; benchmarks/impact/README.md, session 15)
+        start, source = _incoming(which, is_repaired, self.neighbours, self.neighbour_count)
+        if _insert_incoming(start, source, self.neighbours, self.neighbour_count,
+                            self.capacity):
             self._valid = False
             return False
         # the records' cell order serves the next spatial re-sort as well as a build's would

@@ -205,6 +205,71 @@ def test_skin_repair_of_a_compact_region_keeps_every_pair(dim):
         _check_lists(nl, pos, h)
 
 
+def test_repair_appends_to_the_halo_and_leaves_other_lists_alone():
+    # a repair searches only the moved particles' lists; every other list that must now
+    # hold a moved particle gets it appended once (the pair test is symmetric, so those are
+    # the lists the moved particles' new lists name), and every list the repair does not
+    # concern keeps its entries in their order, so the repair costs the moved particles'
+    # searches only. Checked against the pair test on the records (the invariant) and
+    # against brute force at the new positions.
+    pos, h = _random_state(3, 1200, seed=21)
+    skin = 0.1
+    nl = NeighbourList(pos.shape[0], skin=skin)
+    nl.update(pos, h, 3)
+    before = [nl.neighbours[i, : nl.neighbour_count[i]].copy() for i in range(pos.shape[0])]
+    rng = np.random.default_rng(4)
+    jumpers = rng.choice(pos.shape[0], size=15, replace=False)
+    pos = pos.copy()
+    pos[jumpers, 0] += 2.5 * skin * 0.5 * SUPPORT * h[jumpers]
+    repairs = nl.repairs
+    assert nl.update(pos, h, 3) is True and nl.repairs == repairs + 1
+    _check_lists(nl, pos, h)
+    moved = set(jumpers.tolist())
+    reach = 0.5 * SUPPORT * (1.0 + skin) * h
+    for i in range(pos.shape[0]):
+        if i in moved:
+            continue
+        row = nl.neighbours[i, : nl.neighbour_count[i]]
+        old = before[i]
+        # the old entries first, unchanged, then the moved particles that now reach i
+        assert np.array_equal(row[: old.size], old), f"list {i} was rewritten"
+        added = row[old.size:].tolist()
+        assert set(added) <= moved, f"list {i} gained a particle that did not move"
+        reaching = {b for b in moved
+                    if np.linalg.norm(pos[b] - pos[i]) < reach[b] + reach[i]}
+        assert reaching <= set(row.tolist()), f"list {i} lacks a moved particle"
+
+
+def test_repair_that_would_overflow_a_list_rebuilds_all():
+    # the lists have a fixed width: when appending the moved particles would overflow one,
+    # the repair gives up and every list is rebuilt (wider), still holding every pair
+    pos, h = _random_state(3, 800, seed=6)
+    skin = 0.1
+    nl = NeighbourList(pos.shape[0], skin=skin)
+    nl.update(pos, h, 3)
+    width = nl.capacity
+    target = int(np.argmax(nl.neighbour_count))
+    # move enough particles onto the fullest particle to exceed its list's width
+    free = width - int(nl.neighbour_count[target])
+    far = np.argsort(np.linalg.norm(pos - pos[target], axis=1))[-(free + 5):]
+    pos = pos.copy()
+    pos[far] = pos[target] + 1e-3 * h[target] * np.random.default_rng(1).random((far.size, 3))
+    builds = nl.builds
+    assert nl.update(pos, h, 3) is True
+    assert nl.builds == builds + 1 and nl.capacity > width
+    _check_lists(nl, pos, h)
+    # the append itself counts the lists it could not complete and never writes past the
+    # width: a full list (3 of 3) offered one new and one held particle
+    from sph.neighbours import _insert_incoming
+    lists = np.array([[5, 6, 7, -1], [0, -1, -1, -1]], dtype=np.int32)
+    count = np.array([3, 1])
+    start = np.array([0, 2, 3])
+    source = np.array([6, 9, 9], dtype=np.int32)
+    assert _insert_incoming(start, source, lists, count, 3) == 1
+    assert lists[0].tolist() == [5, 6, 7, -1] and count[0] == 3
+    assert lists[1, :2].tolist() == [0, 9] and count[1] == 2
+
+
 def test_repair_log_is_bounded_by_a_full_build():
     # repairs are logged for the checkpoint's replay; once they have renewed
     # MAX_REPAIR_LOG * N lists since the last build, the next update rebuilds all, so the

@@ -12,6 +12,8 @@ the run, with their call counts, and the neighbour-list statistics. Two scenes:
 
     NUMBA_NUM_THREADS=1 python benchmarks/impact/profile_collision.py issue24
     NUMBA_NUM_THREADS=1 python benchmarks/impact/profile_collision.py fig4 --type friction
+    NUMBA_NUM_THREADS=1 python benchmarks/impact/profile_collision.py fig4 --type hydro \
+        --set time.individual_steps=true --set gravity.substeps=4    # individual steps
 
 Appends its row to ``benchmarks/impact/profile.json`` (compile time is excluded: one
 throw-away step of the same scene runs first).
@@ -56,10 +58,16 @@ def main(argv=None) -> int:
     ap.add_argument("scene", choices=["issue24", "fig4"])
     ap.add_argument("--type", default="friction", help="fig4: the target type")
     ap.add_argument("--n", type=int, default=10000, help="fig4: target particles")
+    ap.add_argument("--set", action="append", default=[], dest="sets", metavar="KEY=VALUE",
+                    help="extra scene override (repeatable), e.g. time.individual_steps=true")
+    ap.add_argument("--t-end", type=float, default=None,
+                    help="model time to profile to (default: the scene's, 17.25 s or 800 s)")
     ap.add_argument("-o", "--output", default=os.path.join(HERE, "profile.json"))
     args = ap.parse_args(argv)
     overrides, t_end = ((ISSUE24, 17.25) if args.scene == "issue24"
                         else (fig4(args.type, args.n), 800.0))
+    overrides = overrides + args.sets
+    t_end = args.t_end if args.t_end is not None else t_end
     warm = simulation(overrides)          # compiles (or loads) every kernel of the scene
     warm.step()
     sim = simulation(overrides)
@@ -81,6 +89,7 @@ def main(argv=None) -> int:
     rows.sort(key=lambda r: -r["seconds"])
     nb = sim.neighbours
     row = {"scene": args.scene, "target_type": args.type if args.scene == "fig4" else None,
+           "extra_sets": list(args.sets),
            "n_particles": int(sim.particles.n), "t_end_s": float(sim.time),
            "steps": int(sim.step_count), "wall_s": wall,
            "threads": int(os.environ.get("NUMBA_NUM_THREADS", os.cpu_count())),
@@ -97,9 +106,10 @@ def main(argv=None) -> int:
     doc["machine"] = {"cpu": cpu_model(), "nproc": os.cpu_count(),
                       "python": platform.python_version()}
     doc["rows"] = [r for r in doc["rows"]
-                   if (r["scene"], r["target_type"], r["n_particles"], r["threads"])
+                   if (r["scene"], r["target_type"], r["n_particles"], r["threads"],
+                       r.get("extra_sets", []), round(r["t_end_s"]))
                    != (row["scene"], row["target_type"], row["n_particles"],
-                       row["threads"])] + [row]
+                       row["threads"], row["extra_sets"], round(row["t_end_s"]))] + [row]
     json.dump(doc, open(args.output, "w"), indent=1)
     return 0
 
