@@ -1,8 +1,8 @@
 """Checkpoints: the full integrator state, written atomically, restored bit for bit.
 
 ``checkpoint.npz`` holds every particle field, every registered array (rates, half-step
-values), the neighbour lists' last full build and the repairs since (so the lists replay
-identically), each process's own state, and a JSON ``meta`` record: time, step, dt, the
+values), the neighbour lists in use with every particle's list record (so a resumed run
+sums the same neighbours in the same order), each process's own state, and a JSON ``meta`` record: time, step, dt, the
 limiter counts, the run's fingerprint (:func:`sph.run_directory.scene_fingerprint`) and
 whatever the run loop adds (snapshot index, initial conserved quantities, settling state,
 wall time so far). Resuming from it continues the run exactly as if it had not stopped

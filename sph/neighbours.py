@@ -454,12 +454,11 @@ def _fill_neighbours(position, smoothing_length, dim, order, cell_key, cell_star
 #: neighbours, a full build the sort plus all N lists: a compact region of a quarter of the
 #: particles repairs in 0.75 of a build (benchmarks/core/bench_repair.py, repair.json).
 MAX_REPAIRED_FRACTION = 0.25
-#: Most lists the repairs since the last full build may renew in all, per particle: past
-#: that the next repair is a full build. The checkpoint replays the repairs from their log
-#: (:meth:`NeighbourList.checkpoint_state`), so this bounds the log to ~40 bytes per
-#: particle (a 1e6 impact's log reached 17 N entries, 0.7 GB, without it), for one extra
-#: build per N repaired lists.
-MAX_REPAIR_LOG = 1.0
+#: A full build comes once the lists hold this fraction more entries than right after the
+#: last one: particles that moved away stay in the lists that are not searched again (the
+#: lists are supersets), and every pair loop pays for them. A build resets the count, so
+#: lists that grew because the matter was compressed are not rebuilt again and again.
+MAX_LIST_GROWTH = 0.1
 #: ``wanted`` argument of :func:`_fill_neighbours` that fills every list (a full build)
 EVERY_LIST = np.zeros(0, dtype=np.bool_)
 
@@ -592,9 +591,7 @@ class NeighbourList:
         self._position_at_build = np.empty((0, 3))
         self._reach_at_build = np.empty(0)
         self._violates = np.zeros(0, dtype=np.bool_)
-        # the last full build's input and the repairs since, for exact restarts
-        self._built_from = (np.empty((0, 3)), np.empty(0))
-        self._repair_log = []
+        self._entries_at_build = 0
 
     def invalidate(self) -> None:
         """Force a rebuild at the next :meth:`update` (particle indices changed)."""
@@ -611,8 +608,8 @@ class NeighbourList:
                                    self._reach_at_build, 0.5 * SUPPORT, self._violates)
             if bad == 0:
                 return False
-            logged = sum(w.size for w, _, _ in self._repair_log)
-            if bad <= MAX_REPAIRED_FRACTION * n and logged + bad <= MAX_REPAIR_LOG * n:
+            grown = int(self.neighbour_count.sum()) > (1.0 + MAX_LIST_GROWTH) * self._entries_at_build
+            if bad <= MAX_REPAIRED_FRACTION * n and not grown:
                 which = np.flatnonzero(self._violates)
                 if self._repair(which, position[which], smoothing_length[which]):
                     return True
@@ -650,8 +647,6 @@ class NeighbourList:
         # the records' cell order serves the next spatial re-sort as well as a build's would
         self.order = cells[0]
         self.repairs += 1
-        self._repair_log.append((which, np.array(position, dtype=np.float64),
-                                 np.array(smoothing_length, dtype=np.float64)))
         return True
 
     def build(self, position: np.ndarray, smoothing_length: np.ndarray, dim: int) -> None:
@@ -681,44 +676,61 @@ class NeighbourList:
         if self.skin > 0.0:
             self._position_at_build = position.copy()
             self._reach_at_build = reach_factor * smoothing_length
-            self._built_from = (self._position_at_build.copy(),
-                                np.array(smoothing_length, dtype=np.float64))
-            self._repair_log = []
+            self._entries_at_build = int(self.neighbour_count.sum())
             self._valid = True
 
     def checkpoint_state(self) -> dict:
-        """What a restart needs to rebuild exactly the lists in use: the input of the last
-        full build and of every repair since (each a pure function of those inputs), so a
-        resumed run sums the same neighbours in the same order as the uninterrupted one,
-        bit for bit."""
+        """What a restart needs to go on with exactly the lists in use: the lists themselves
+        (packed, ``count`` entries each) and every particle's record, so a resumed run sums
+        the same neighbours in the same order as the uninterrupted one, bit for bit."""
         if not (self._valid and self.skin > 0.0):
             return {}
-        state = {"position_at_build": self._built_from[0], "h_at_build": self._built_from[1],
-                 "capacity": np.array(self.capacity, dtype=np.int64)}
-        if self._repair_log:
-            sizes = [w.size for w, _, _ in self._repair_log]
-            state["repair_offsets"] = np.concatenate([[0], np.cumsum(sizes)]).astype(np.int64)
-            state["repair_index"] = np.concatenate([w for w, _, _ in self._repair_log])
-            state["repair_position"] = np.concatenate([x for _, x, _ in self._repair_log])
-            state["repair_h"] = np.concatenate([h for _, _, h in self._repair_log])
-        return state
+        return {"lists": _pack_lists(self.neighbours, self.neighbour_count),
+                "count": self.neighbour_count,
+                "record_position": self._position_at_build,
+                "record_reach": self._reach_at_build,
+                "capacity": np.array(self.capacity, dtype=np.int64),
+                "entries_at_build": np.array(self._entries_at_build, dtype=np.int64),
+                "dim": np.array(self._dim, dtype=np.int64)}
 
     def restore_state(self, state: dict, dim: int) -> None:
-        if "position_at_build" not in state:
+        if "lists" not in state:
+            # no lists saved (no skin), or a checkpoint of an older version (which replayed
+            # its repairs): the next update builds them afresh
             self.invalidate()
             return
-        if "capacity" in state:
-            # the same list width as the saved run, so that replayed repairs fit alike
-            self.capacity = int(state["capacity"])
-            self.neighbours = np.empty((0, self.capacity + 1), dtype=np.int32)
-        self.build(state["position_at_build"], state["h_at_build"], dim)
-        if "repair_offsets" in state:
-            off = state["repair_offsets"]
-            for a, b in zip(off[:-1], off[1:]):
-                if not self._repair(state["repair_index"][a:b], state["repair_position"][a:b],
-                                    state["repair_h"][a:b]):
-                    raise RuntimeError("checkpoint: replaying a neighbour-list repair "
-                                       "overflowed; the checkpoint does not match this run")
+        count = np.array(state["count"], dtype=np.int64)
+        self.capacity = int(state["capacity"])
+        self.neighbours = np.empty((count.shape[0], self.capacity + 1), dtype=np.int32)
+        self.neighbour_count = count
+        _unpack_lists(state["lists"], count, self.neighbours)
+        # copies: repairs update the records in place
+        self._position_at_build = np.array(state["record_position"], dtype=np.float64)
+        self._reach_at_build = np.array(state["record_reach"], dtype=np.float64)
+        self._entries_at_build = int(state["entries_at_build"])
+        self._dim = int(state["dim"])
+        self._valid = True
+
+
+@njit(cache=True)
+def _pack_lists(neighbours, neighbour_count):
+    """The lists' entries one after another (``neighbour_count[i]`` for particle i)."""
+    out = np.empty(neighbour_count.sum(), dtype=np.int32)
+    k = 0
+    for i in range(neighbour_count.shape[0]):
+        for m in range(neighbour_count[i]):
+            out[k] = neighbours[i, m]
+            k += 1
+    return out
+
+
+@njit(cache=True)
+def _unpack_lists(packed, neighbour_count, neighbours):
+    k = 0
+    for i in range(neighbour_count.shape[0]):
+        for m in range(neighbour_count[i]):
+            neighbours[i, m] = packed[k]
+            k += 1
 
 
 @njit(cache=True, parallel=True)

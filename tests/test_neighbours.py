@@ -270,29 +270,40 @@ def test_repair_that_would_overflow_a_list_rebuilds_all():
     assert lists[1, :2].tolist() == [0, 9] and count[1] == 2
 
 
-def test_repair_log_is_bounded_by_a_full_build():
-    # repairs are logged for the checkpoint's replay; once they have renewed
-    # MAX_REPAIR_LOG * N lists since the last build, the next update rebuilds all, so the
-    # checkpoint's log stays within ~N entries however long the lists live
-    from sph.neighbours import MAX_REPAIR_LOG, MAX_REPAIRED_FRACTION
+def test_lists_grown_by_repairs_are_rebuilt(monkeypatch):
+    # a clump sweeps through the body (a projectile): it stays in the lists of the particles
+    # it has passed, which the repairs do not search again; once the lists hold
+    # MAX_LIST_GROWTH more entries than after the last build, the next update rebuilds all,
+    # which drops them (and every pair is listed throughout). The threshold is lowered to
+    # 1 % so that a small body shows it.
+    from sph import neighbours
+    monkeypatch.setattr(neighbours, "MAX_LIST_GROWTH", 0.01)
     pos, h = _random_state(3, 1000, seed=5)
+    h = np.full_like(h, 0.06)
     nl = NeighbourList(pos.shape[0], skin=0.1)
     nl.update(pos, h, 3)
-    region = np.argsort(pos[:, 0])[-int(0.8 * MAX_REPAIRED_FRACTION * 1000):]
-    for _ in range(12):
+    clump = np.argsort(np.linalg.norm(pos - np.array([0.05, 0.5, 0.5]), axis=1))[:30]
+    rebuilt_grown = 0
+    for _ in range(20):
         pos = pos.copy()
-        pos[region, 1] += 0.2 * 0.5 * SUPPORT * h[region]
-        nl.update(pos, h, 3)
-        logged = nl.checkpoint_state().get("repair_index", np.empty(0)).size
-        assert logged <= MAX_REPAIR_LOG * 1000
+        pos[clump, 0] += 0.3 * h[clump]
+        grown = nl.neighbour_count.sum() > 1.01 * nl._entries_at_build
+        builds = nl.builds
+        assert nl.update(pos, h, 3) is True
+        if grown:
+            rebuilt_grown += 1
+            assert nl.builds == builds + 1, "grown lists were repaired, not rebuilt"
+            assert nl.neighbour_count.sum() == nl._entries_at_build
+        else:
+            assert nl.builds == builds, "lists rebuilt although they had not grown"
         _check_lists(nl, pos, h)
-    assert nl.builds >= 3 and nl.repairs >= 8
+    assert rebuilt_grown >= 2 and nl.repairs >= 10
 
 
-def test_skin_repairs_replay_exactly_from_a_checkpoint():
-    # the checkpoint holds the last full build's input and every repair since; replaying
-    # them gives the identical lists (same entries in the same order), as a bitwise resume
-    # needs
+def test_skin_repairs_restore_exactly_from_a_checkpoint():
+    # the checkpoint holds the lists in use and every particle's record; restoring them
+    # gives the identical lists (same entries in the same order), as a bitwise resume
+    # needs, without a rebuild
     pos, h = _random_state(3, 900, seed=4)
     nl = NeighbourList(pos.shape[0], skin=0.15)
     nl.update(pos, h, 3)
@@ -304,8 +315,10 @@ def test_skin_repairs_replay_exactly_from_a_checkpoint():
         nl.update(pos, h, 3)
     assert nl.repairs == 4 and nl.builds == 1
     state = nl.checkpoint_state()
+    assert state["lists"].size == nl.neighbour_count.sum()   # packed: no empty slots
     again = NeighbourList(pos.shape[0], skin=0.15)
     again.restore_state(state, 3)
+    assert again.builds == 0 and again.update(pos, h, 3) is False
     assert np.array_equal(again.neighbour_count, nl.neighbour_count)
     for i in range(pos.shape[0]):
         c = nl.neighbour_count[i]
