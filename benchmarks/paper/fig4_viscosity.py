@@ -10,6 +10,8 @@ SPH stage re-run from the scene.yaml of a constant-alpha run with one override::
 
     python benchmarks/paper/fig4_viscosity.py -o benchmarks/paper/fig4_viscosity.json \
         hydro:10000:constant:RUN_DIR hydro:10000:switch:SWITCH_DIR ...
+    python benchmarks/paper/fig4_viscosity.py -o benchmarks/paper/fig4_viscosity.json \
+        --merge hydro:300000:switch:SWITCH_DIR      # add one run to the committed rows
 
 Each argument is TYPE:N_TARGET:DISSIPATION:DIR with DIR holding sph/ and handoff/.
 """
@@ -49,12 +51,23 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("runs", nargs="+", help="TYPE:N_TARGET:DISSIPATION:DIR")
     ap.add_argument("-o", "--output", required=True)
+    ap.add_argument("--merge", action="store_true",
+                    help="keep the rows already in --output (earlier sessions' runs, whose "
+                         "folders may be gone) except those the new runs replace (same type, "
+                         "N and dissipation)")
     args = ap.parse_args(argv)
+    new = [row(s) for s in args.runs]
+    kept = []
+    if args.merge and os.path.exists(args.output):
+        with open(args.output) as f:
+            replaced = {(r["target_type"], r["n_target"], r["dissipation"]) for r in new}
+            kept = [r for r in json.load(f)["rows"]
+                    if (r["target_type"], r["n_target"], r["dissipation"]) not in replaced]
     doc = {"benchmark": "Fig. 4 at 800 s: constant alpha against the Morris & Monaghan switch",
            "units": "SI", "machine": {"lscpu_model_name": cpu_model()},
            "date_utc": time.strftime("%Y-%m-%dT%H:%MZ", time.gmtime()),
            "note": "wall times on a 2-core machine shared with other jobs: upper bounds",
-           "rows": [row(s) for s in args.runs]}
+           "rows": kept + new}
     with open(args.output, "w") as f:
         json.dump(doc, f, indent=1)
     for r in doc["rows"]:
