@@ -564,8 +564,9 @@ class NeighbourList:
     parallel, each iteration writing only its own particle's list. Since the pair test is
     symmetric, the other lists that must now hold a repaired particle are exactly those its
     new list names (the halo): it is appended to each of them that lacks it
-    (:func:`_incoming`, :func:`_insert_incoming`, again a gather over the halo's lists),
-    which is a third of the cost of searching the halo's lists afresh. Invariant kept by
+    (:func:`_incoming`, :func:`_insert_incoming`, again a gather over the halo's lists)
+    instead of searching the halo's lists afresh, which cost three times the moved
+    particles' own search (benchmarks/impact/README.md, "Session 15"). Invariant kept by
     builds and repairs: if
     ``|x_i,rec - x_j,rec| < reach_i + reach_j`` then j is in i's list and i in j's, once
     (a list not searched again may keep a particle that has since moved away: the lists
