@@ -32,6 +32,9 @@ def build_parser():
     p.add_argument("--seed", choices=("potential", "fragment"), default="potential",
                    help="energy-balance seed: lowest potential (default) or largest fragment")
     p.add_argument("--max-iterations", type=int, default=200)
+    p.add_argument("--potential", choices=("auto", "direct", "tree"), default="auto",
+                   help="energy balance potentials: exact O(N^2) sums, the Barnes-Hut tree "
+                        "of sph.gravity, or auto (the tree above 2e5 particles)")
     p.add_argument("-q", "--quiet", action="store_true")
     return p
 
@@ -48,7 +51,8 @@ def main(argv=None):
                           damage_threshold=args.damage_threshold,
                           link_factor=args.link_factor,
                           min_fragment_particles=args.min_fragment_particles,
-                          energy_balance_seed=args.seed, max_iterations=args.max_iterations)
+                          energy_balance_seed=args.seed, max_iterations=args.max_iterations,
+                          potential=args.potential)
     except NumericalError as err:
         print(f"handoff: numerical trouble: {err}", file=sys.stderr)
         return 3

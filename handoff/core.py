@@ -37,7 +37,7 @@ from . import __version__
 from .bodies import RADIUS_RULES, build_bodies, radius_density
 from .citations import handoff_citations
 from .constants import G_SI, UNITS
-from .energy_balance import energy_balance
+from .energy_balance import POTENTIAL_METHODS, energy_balance
 from .errors import InputError, NumericalError
 from .snapshot import read_snapshot
 
@@ -117,7 +117,7 @@ def write_bodies(path, bodies, snap):
 def check_options(radius_rule="particle_density", damage_threshold=0.5, link_factor=1.0,
                   min_fragment_particles=2, energy_balance_seed="potential",
                   max_iterations=200, opening_angle=OPENING_ANGLE, dt_factor=DT_FACTOR,
-                  fragments=False):
+                  fragments=False, potential="auto"):
     """:class:`InputError` naming the first option out of range (before anything is read)."""
     def number(name, value, low, inclusive):
         ok = isinstance(value, (int, float, np.floating, np.integer)) \
@@ -130,6 +130,9 @@ def check_options(radius_rule="particle_density", damage_threshold=0.5, link_fac
     if radius_rule not in RADIUS_RULES:
         raise InputError(f"radius_rule (--radius-rule) = {radius_rule!r}: expected one of "
                          f"{RADIUS_RULES}")
+    if potential not in POTENTIAL_METHODS:
+        raise InputError(f"potential (--potential) = {potential!r}: expected one of "
+                         f"{POTENTIAL_METHODS}")
     if energy_balance_seed not in ("potential", "fragment"):
         raise InputError(f"energy_balance_seed (--seed) = {energy_balance_seed!r}: expected "
                          "'potential' or 'fragment'")
@@ -193,7 +196,7 @@ def input_state(snapshot_path, snap):
     return state
 
 
-def _energy_balance(snap, bodies, radius_rule, seed_kind, max_iterations):
+def _energy_balance(snap, bodies, radius_rule, seed_kind, max_iterations, potential="auto"):
     """The energy-balance remnant of the particles handed over (vapour excluded, as in the
     N-body run), seeded at the lowest potential or on the largest fragment."""
     keep = ~bodies.dropped
@@ -206,7 +209,7 @@ def _energy_balance(snap, bodies, radius_rule, seed_kind, max_iterations):
                              "no intact fragment was found")
         seed = np.flatnonzero(bodies.particle_body[keep] == 0)
     return energy_balance(snap.position[keep], snap.velocity[keep], m_k, s_k, seed=seed,
-                          max_iterations=max_iterations)
+                          max_iterations=max_iterations, potential_method=potential)
 
 
 def _budgets(snap, bodies, radius_rule):
@@ -312,7 +315,8 @@ def _remove_empty(folders):
 def run_handoff(snapshot_path, out_dir, *, radius_rule="particle_density", drop_vapour=True,
                 fragments=False, damage_threshold=0.5, link_factor=1.0,
                 min_fragment_particles=2, energy_balance_seed="potential",
-                max_iterations=200, opening_angle=OPENING_ANGLE, dt_factor=DT_FACTOR):
+                max_iterations=200, opening_angle=OPENING_ANGLE, dt_factor=DT_FACTOR,
+                potential="auto"):
     """Run the whole handoff; returns the ``handoff.json`` dictionary.
 
     Options and snapshot are checked first (:class:`InputError`); everything is computed
@@ -321,7 +325,8 @@ def run_handoff(snapshot_path, out_dir, *, radius_rule="particle_density", drop_
     """
     t0 = time.perf_counter()
     check_options(radius_rule, damage_threshold, link_factor, min_fragment_particles,
-                  energy_balance_seed, max_iterations, opening_angle, dt_factor, fragments)
+                  energy_balance_seed, max_iterations, opening_angle, dt_factor, fragments,
+                  potential)
     snap = read_snapshot(snapshot_path)
     log.info("read %s: %d particles at t = %.6g s", snapshot_path, snap.n, snap.time)
     state = input_state(snapshot_path, snap)
@@ -334,7 +339,8 @@ def run_handoff(snapshot_path, out_dir, *, radius_rule="particle_density", drop_
                           link_factor, min_fragment_particles)
     log.info("%d bodies (%d intact fragments), %d vaporised particles dropped",
              bodies.n, int(bodies.is_fragment.sum()), int(bodies.dropped.sum()))
-    eb = _energy_balance(snap, bodies, radius_rule, energy_balance_seed, max_iterations)
+    eb = _energy_balance(snap, bodies, radius_rule, energy_balance_seed, max_iterations,
+                         potential)
     _check_bodies_finite(snap, bodies)
     budgets = _budgets(snap, bodies, radius_rule)
     with staged_output(Path(out_dir)) as tmp:

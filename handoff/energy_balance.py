@@ -30,7 +30,15 @@ An aggregate of fewer than ``min_particles`` particles (default 2: a seed bound 
 nothing) is reported as M = 0: nothing is bound.
 
 Cost: the total potential is an O(N^2) Numba kernel (gather form, parallel over targets);
-measured ~1e-9 s per pair on these machines; see docs/handoff_reaccumulation.md.
+measured ~1e-9 s per pair on these machines; see docs/handoff_reaccumulation.md. At 3e5
+particles that is 12 min a pass on one thread, and a 1e6 state would take hours, so above
+:data:`TREE_ABOVE` particles (``potential="auto"``, or ``"tree"`` at any N) every
+potential comes from the Barnes-Hut tree of :mod:`sph.gravity.tree` instead (monopole +
+quadrupole, opening angle :data:`TREE_THETA`), O(N log N) a pass: the remnant's potential
+is then evaluated afresh each iteration (the sources are the members, every other particle
+enters with zero mass) rather than updated incrementally. Its softening is the M4 spline of
+support ``s_j`` (h = s_j / 2): exactly Newtonian beyond s_j like the uniform sphere, only
+the potential inside a particle's own radius differs.
 """
 from __future__ import annotations
 
@@ -44,6 +52,30 @@ import numpy as np
 from .constants import G_SI
 
 log = logging.getLogger(__name__)
+
+#: above this many particles ``potential="auto"`` uses the tree (module docstring): the exact
+#: sum's passes cost minutes from ~2e5 on
+TREE_ABOVE = 200_000
+#: opening angle of the tree potentials: tighter than the SPH default (0.5) since the bound
+#: test compares a kinetic energy with the potential directly
+TREE_THETA = 0.3
+POTENTIAL_METHODS = ("auto", "direct", "tree")
+
+
+def tree_potential(x, m, s, members=None, G=G_SI, theta=TREE_THETA):
+    """Potential (J/kg) at every particle from the particles ``members`` (bool mask; default
+    all), by the Barnes-Hut tree of :mod:`sph.gravity.tree`; softening: M4 spline of support
+    ``s`` (h = s / 2)."""
+    from sph.gravity.tree import compute_gravity
+    x = np.ascontiguousarray(x, dtype=np.float64)
+    source_mass = np.ascontiguousarray(m, dtype=np.float64)
+    if members is not None:
+        source_mass = np.where(members, source_mass, 0.0)
+    acc = np.empty((x.shape[0], 3))
+    out = np.empty(x.shape[0])
+    compute_gravity(x, source_mass, 0.5 * np.ascontiguousarray(s, dtype=np.float64), G,
+                    theta, acc, out)
+    return out
 
 
 @numba.njit(cache=True, fastmath=True, parallel=True)
@@ -102,6 +134,7 @@ class EnergyBalanceResult:
     second: RemnantResult
     m_total: float
     wall_time_s: float
+    potential: str = "direct sum"     # or "Barnes-Hut tree, theta ..."
 
     def to_dict(self, m_tot_reference=None, ids=None):
         """JSON-ready summary; ``m_tot_reference`` is the M_tot the ratios refer to."""
@@ -121,6 +154,7 @@ class EnergyBalanceResult:
             "seed_particle_id": seed_id(lr), "seed_particle_id_second": seed_id(sr),
             "position_lr": lr.position.tolist(), "velocity_lr": lr.velocity.tolist(),
             "M_analysed": self.m_total, "wall_time_s": self.wall_time_s,
+            "potential": self.potential,
             "units": {"M_lr": "kg", "M_second": "kg", "position_lr": "m",
                       "velocity_lr": "m/s", "wall_time_s": "s"},
         }
@@ -132,9 +166,10 @@ def _empty(n):
 
 
 def bound_aggregate(x, v, m, s, phi_all, candidates, seed=None, max_iterations=200,
-                    n_seed_neighbours=32, min_particles=2, G=G_SI):
+                    n_seed_neighbours=32, min_particles=2, G=G_SI, tree=False):
     """Iterate the bound set among ``candidates`` (bool mask); ``phi_all`` is the
-    potential at every particle from all candidates. Returns a :class:`RemnantResult`."""
+    potential at every particle from all candidates (``tree``: potentials from the tree,
+    each iteration's afresh). Returns a :class:`RemnantResult`."""
     n = m.size
     cand_idx = np.flatnonzero(candidates)
     if cand_idx.size == 0:
@@ -174,13 +209,16 @@ def bound_aggregate(x, v, m, s, phi_all, candidates, seed=None, max_iterations=2
             members = new
             break
         seen.add(key)
-        # incremental potential update: Phi_new = Phi_old + phi(added) - phi(dropped)
-        if added.size:
-            _potential_from_sources(x, m, s, added, G, phi)
-        if dropped.size:
-            tmp = np.zeros(n)
-            _potential_from_sources(x, m, s, dropped, G, tmp)
-            phi -= tmp
+        if tree:
+            phi = tree_potential(x, m, s, new, G)
+        else:
+            # incremental potential update: Phi_new = Phi_old + phi(added) - phi(dropped)
+            if added.size:
+                _potential_from_sources(x, m, s, added, G, phi)
+            if dropped.size:
+                tmp = np.zeros(n)
+                _potential_from_sources(x, m, s, dropped, G, tmp)
+                phi -= tmp
         members = new
         if not members.any():
             converged = True            # nothing is bound
@@ -198,13 +236,18 @@ def bound_aggregate(x, v, m, s, phi_all, candidates, seed=None, max_iterations=2
 
 
 def energy_balance(x, v, m, s, seed=None, max_iterations=200, n_seed_neighbours=32,
-                   min_particles=2, G=G_SI):
+                   min_particles=2, G=G_SI, potential_method="auto"):
     """Largest and second largest bound aggregates of a particle state (arrays in SI).
 
     ``s`` is each particle's radius (m) used as the size of its uniform-sphere potential.
     ``seed`` optionally gives the seed particles of the largest remnant (e.g. the largest
-    intact fragment); by default the lowest-potential particle.
+    intact fragment); by default the lowest-potential particle. ``potential_method``:
+    ``"direct"`` (exact sums), ``"tree"`` or ``"auto"`` (the tree above
+    :data:`TREE_ABOVE` particles; module docstring).
     """
+    if potential_method not in POTENTIAL_METHODS:
+        raise ValueError(f"potential_method must be one of {POTENTIAL_METHODS}, "
+                         f"got {potential_method!r}")
     t0 = time.perf_counter()
     x = np.ascontiguousarray(x, np.float64)
     v = np.ascontiguousarray(v, np.float64)
@@ -215,23 +258,26 @@ def energy_balance(x, v, m, s, seed=None, max_iterations=200, n_seed_neighbours=
     if n < 2:
         e = _empty(n)
         return EnergyBalanceResult(e, _empty(n), m_total, time.perf_counter() - t0)
-    phi_total = potential(x, m, s, G=G)
-    log.info("energy balance: total potential of %d particles in %.2f s", n,
-             time.perf_counter() - t0)
+    tree = potential_method == "tree" or (potential_method == "auto" and n > TREE_ABOVE)
+    phi_total = tree_potential(x, m, s, None, G) if tree else potential(x, m, s, G=G)
+    log.info("energy balance: total potential of %d particles in %.2f s (%s)", n,
+             time.perf_counter() - t0, "tree" if tree else "direct sum")
     cand = np.ones(n, dtype=bool)
     lr = bound_aggregate(x, v, m, s, phi_total, cand, seed, max_iterations,
-                         n_seed_neighbours, min_particles, G)
+                         n_seed_neighbours, min_particles, G, tree)
     if lr.mass > 0:
         rest = ~lr.members
-        phi_rest = phi_total - potential(x, m, s, np.flatnonzero(lr.members), G)
+        phi_rest = (tree_potential(x, m, s, rest, G) if tree else
+                    phi_total - potential(x, m, s, np.flatnonzero(lr.members), G))
     else:
         # nothing bound: the second largest is nothing either
         rest = np.zeros(n, dtype=bool)
         phi_rest = phi_total
     second = bound_aggregate(x, v, m, s, phi_rest, rest, None, max_iterations,
-                             n_seed_neighbours, min_particles, G)
+                             n_seed_neighbours, min_particles, G, tree)
     wall = time.perf_counter() - t0
     log.info("energy balance: M_lr = %.4e kg (%.4f of analysed), %d iterations, "
              "converged=%s, M_second = %.4e kg, %.2f s", lr.mass, lr.mass / m_total,
              lr.iterations, lr.converged, second.mass, wall)
-    return EnergyBalanceResult(lr, second, m_total, wall)
+    return EnergyBalanceResult(lr, second, m_total, wall,
+                               f"Barnes-Hut tree, theta {TREE_THETA}" if tree else "direct sum")

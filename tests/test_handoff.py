@@ -191,3 +191,38 @@ def test_energy_balance_nothing_bound_returns_zero():
     assert res.largest.converged
     d = res.to_dict()
     assert d["M_lr"] == 0.0 and d["M_lr_over_M_tot"] == 0.0
+
+
+def test_energy_balance_tree_potentials_match_the_exact_sums():
+    # above TREE_ABOVE particles the energy balance takes its potentials from the Barnes-Hut
+    # tree (theta 0.3, quadrupole; handoff/energy_balance.py); on a state both can afford,
+    # the potentials of particles with no neighbour inside their radius s agree to the
+    # tree's error (measured 8.5e-5 at most; bound: 2e-4), those with one differ by the
+    # softening inside s (the M4 spline against the uniform sphere: up to 5e-3 here; bound
+    # 1e-2), and the two remnants agree to a few marginal particles: 1e-3 of M_tot
+    from handoff.energy_balance import tree_potential
+    from handoff.synthetic import debris_field
+    d = debris_field(4000, np.random.default_rng(11))
+    x, v, m = d["position"], d["velocity"], d["mass"]
+    s = np.cbrt(3.0 * m / (4.0 * np.pi * 2700.0))
+    exact = potential(x, m, s)
+    error = np.abs(tree_potential(x, m, s) / exact - 1.0)
+    from scipy.spatial import cKDTree
+    nearest = cKDTree(x).query(x, k=2)[0][:, 1]
+    alone = nearest >= s
+    assert alone.sum() > 0.9 * m.size
+    assert error[alone].max() < 2e-4 and error.max() < 1e-2
+    direct = energy_balance(x, v, m, s, potential_method="direct")
+    by_tree = energy_balance(x, v, m, s, potential_method="tree")
+    assert by_tree.potential.startswith("Barnes-Hut") and direct.potential == "direct sum"
+    m_tot = m.sum()
+    assert abs(by_tree.largest.mass - direct.largest.mass) < 1e-3 * m_tot
+    assert abs(by_tree.second.mass - direct.second.mass) < 1e-3 * m_tot
+    # and both find the known bound part of the synthetic field to its 1 %
+    assert by_tree.largest.mass == pytest.approx(m[d["bound_mask"]].sum(), rel=0.01)
+    with pytest.raises(ValueError, match="potential_method"):
+        energy_balance(x, v, m, s, potential_method="fast")
+    from handoff.core import check_options
+    from handoff.errors import InputError
+    with pytest.raises(InputError, match="--potential"):
+        check_options(potential="fast")
