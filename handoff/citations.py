@@ -10,7 +10,8 @@ stored in the stage's JSON output (``summary.json`` of ``sph run``, ``handoff.js
 ``remnant.json``), so ``sph cite RUN_DIR`` prints them without this code's tables.
 
 This module is the leaf of the three packages (sph imports reaccumulation, which imports
-handoff; handoff imports neither), so it holds the entry format and the references that
+handoff; handoff imports neither at import time: only its energy balance of a large state
+loads ``sph.gravity.tree``, inside the call, for its tree potentials), so it holds the entry format and the references that
 more than one stage uses; each stage keeps the entries only it uses (one home per
 reference): :mod:`sph.citations` and :mod:`reaccumulation.citations`. The bibliographic
 data are those of ``docs/references.md``; a DOI is given only where it was checked (Jutzi
@@ -114,10 +115,13 @@ def upstream_sph_citations(snapshot_path) -> list:
         return []
 
 
-def handoff_citations(snapshot_path) -> list:
-    """What ``handoff.json`` cites: the SPH run's list, then the handoff's own methods."""
+def handoff_citations(snapshot_path, tree_potential=False) -> list:
+    """What ``handoff.json`` cites: the SPH run's list, then the handoff's own methods
+    (``tree_potential``: the energy balance's potentials came from the tree)."""
     own = [citation(JUTZI_2015, "the SPH-to-N-body pipeline and its energy-balance measure "
                                 "(Jutzi 2015 sec. 3, handoff)"),
            citation(BENZ_ASPHAUG_1999, "largest remnant by the energy balance (handoff)"),
            citation(REIN_LIU_2012, "the REBOUND simulation file of the bodies (handoff)")]
+    if tree_potential:
+        own.append(citation(BARNES_HUT_1986, "tree potentials of the energy balance (handoff)"))
     return merge(upstream_sph_citations(snapshot_path), own)

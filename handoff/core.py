@@ -352,7 +352,8 @@ def run_handoff(snapshot_path, out_dir, *, radius_rule="particle_density", drop_
             min_fragment_particles=min_fragment_particles,
             energy_balance_seed=energy_balance_seed, dt_factor=dt_factor))
         result["wall_time_s"] = time.perf_counter() - t0
-        result["citations"] = handoff_citations(snapshot_path)   # the SPH run's + the handoff's
+        result["citations"] = handoff_citations(       # the SPH run's + the handoff's
+            snapshot_path, tree_potential=eb.potential != "direct sum")
         with open(tmp / "handoff.json", "w") as f:
             json.dump(result, f, indent=1)
     log.info("handoff written to %s: M_lr/M_tot (energy balance) = %.4f", out_dir,

@@ -226,3 +226,17 @@ def test_energy_balance_tree_potentials_match_the_exact_sums():
     from handoff.errors import InputError
     with pytest.raises(InputError, match="--potential"):
         check_options(potential="fast")
+
+
+def test_handoff_with_tree_potentials_cites_the_tree(tmp_path):
+    # a run whose energy balance used the tree says so in handoff.json and cites it
+    from handoff.synthetic import debris_field, write_snapshot
+    d = debris_field(1500, np.random.default_rng(1))
+    write_snapshot(tmp_path / "s.h5", d["position"], d["velocity"], d["mass"], d["density"])
+    tree = run_handoff(tmp_path / "s.h5", tmp_path / "tree", potential="tree")
+    exact = run_handoff(tmp_path / "s.h5", tmp_path / "direct", potential="direct")
+    assert tree["energy_balance"]["potential"].startswith("Barnes-Hut")
+    assert "Barnes1986" in [c["key"] for c in tree["citations"]]
+    assert "Barnes1986" not in [c["key"] for c in exact["citations"]]
+    m_tot = d["mass"].sum()
+    assert abs(tree["energy_balance"]["M_lr"] - exact["energy_balance"]["M_lr"]) < 1e-3 * m_tot
