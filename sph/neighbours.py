@@ -609,7 +609,8 @@ class NeighbourList:
                                    self._reach_at_build, 0.5 * SUPPORT, self._violates)
             if bad == 0:
                 return False
-            grown = int(self.neighbour_count.sum()) > (1.0 + MAX_LIST_GROWTH) * self._entries_at_build
+            entries = int(self.neighbour_count.sum())
+            grown = entries > (1.0 + MAX_LIST_GROWTH) * self._entries_at_build
             if bad <= MAX_REPAIRED_FRACTION * n and not grown:
                 which = np.flatnonzero(self._violates)
                 if self._repair(which, position[which], smoothing_length[which]):
@@ -620,8 +621,8 @@ class NeighbourList:
     def _repair(self, which: np.ndarray, position: np.ndarray, smoothing_length: np.ndarray
                 ) -> bool:
         """New records and lists for the particles ``which``, appended to the lists of
-        their halo (class docstring); False if a list would overflow its capacity (then the caller
-        rebuilds all, which widens the lists)."""
+        their halo (class docstring); False if a list would overflow its capacity (then the
+        caller rebuilds all, which widens the lists)."""
         which = np.ascontiguousarray(which, dtype=np.int64)
         self._position_at_build[which] = position
         self._reach_at_build[which] = 0.5 * SUPPORT * (1.0 + self.skin) * smoothing_length
@@ -691,8 +692,7 @@ class NeighbourList:
                 "record_position": self._position_at_build,
                 "record_reach": self._reach_at_build,
                 "capacity": np.array(self.capacity, dtype=np.int64),
-                "entries_at_build": np.array(self._entries_at_build, dtype=np.int64),
-                "dim": np.array(self._dim, dtype=np.int64)}
+                "entries_at_build": np.array(self._entries_at_build, dtype=np.int64)}
 
     def restore_state(self, state: dict, dim: int) -> None:
         if "lists" not in state:
@@ -709,7 +709,7 @@ class NeighbourList:
         self._position_at_build = np.array(state["record_position"], dtype=np.float64)
         self._reach_at_build = np.array(state["record_reach"], dtype=np.float64)
         self._entries_at_build = int(state["entries_at_build"])
-        self._dim = int(state["dim"])
+        self._dim = int(dim)
         self._valid = True
 
 
