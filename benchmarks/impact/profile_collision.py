@@ -15,8 +15,8 @@ the run, with their call counts, and the neighbour-list statistics. Two scenes:
     NUMBA_NUM_THREADS=1 python benchmarks/impact/profile_collision.py fig4 --type hydro \
         --set time.individual_steps=true --set gravity.substeps=4    # individual steps
 
-Appends its row to ``benchmarks/impact/profile.json`` (compile time is excluded: one
-throw-away step of the same scene runs first).
+Appends its row to ``benchmarks/impact/profile.json`` (compile time is excluded: a
+throw-away copy of the same scene steps first until it has repaired its lists once).
 """
 from __future__ import annotations
 
@@ -36,6 +36,8 @@ from bench_machine import cpu_model  # noqa: E402
 ISSUE24 = ["impact.target_type=basalt_intact", "impact.target_radius=10000",
            "impact.projectile_radius=2000", "impact.speed=5000", "impact.angle_deg=45",
            "impact.n_target=10000", "gravity.self_gravity=false"]
+#: the most throw-away steps taken to reach a first neighbour-list repair before profiling
+WARM_STEPS_MAX = 200
 QUIET = ["output.snapshots=false", "output.xdmf=false", "stop.settle.enabled=false"]
 
 
@@ -68,8 +70,15 @@ def main(argv=None) -> int:
                         else (fig4(args.type, args.n), 800.0))
     overrides = overrides + args.sets
     t_end = args.t_end if args.t_end is not None else t_end
-    warm = simulation(overrides)          # compiles (or loads) every kernel of the scene
+    # compile (or load) every kernel of the scene outside the profile: step a throw-away
+    # copy until it has repaired its neighbour lists once, so the repair kernels (which the
+    # first step does not call) and the state check are compiled too; otherwise the first run after a source
+    # edit compiled them inside the timed loop
+    warm = simulation(overrides)
     warm.step()
+    warm.check()
+    while warm.neighbours.repairs == 0 and warm.step_count < WARM_STEPS_MAX:
+        warm.step()
     sim = simulation(overrides)
     profile = cProfile.Profile()
     start = time.perf_counter()
