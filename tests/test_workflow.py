@@ -76,13 +76,32 @@ def test_full_config_dry_run(tmp_path):
                                               # 4 types x 3 radii x 2 resolutions x 5 energies
                                               ("paper_fig5", 120),
                                               # 3 types x 2 radii x 2 resolutions x 5
-                                              ("paper_fig5_1e4", 60)])
+                                              ("paper_fig5_1e4", 60),
+                                              # 2 types x 2 radii x 2 resolutions x 5
+                                              ("paper_fig5_1e4_switch", 40)])
 def test_paper_comparison_configs_dry_run(tmp_path, name, first_pass):
     """The configs of benchmarks/paper/ validate and plan their first pass plus refinement."""
     proc = snakemake(tmp_path, "-n", "--cores", "1", "--configfile",
                      str(WORKFLOWS / "config" / f"{name}.yaml"))
     counts = dict(re.findall(r"^(\w+)\s+(\d+)$", proc.stdout, flags=re.M))
     assert counts["sph"] == str(first_pass) and "qstar_pass1" in counts
+
+
+def test_switch_config_passes_the_viscosity_switch_to_every_sph_run(tmp_path):
+    """paper_fig5_1e4_switch.yaml differs from paper_fig5_1e4.yaml by the switch only: each
+    of its SPH commands carries it (and the energies of the first pass are the same)."""
+    def sph_commands(name):
+        (tmp_path / name).mkdir()
+        proc = snakemake(tmp_path / name, "-n", "-p", "--cores", "1", "--configfile",
+                         str(WORKFLOWS / "config" / f"{name}.yaml"),
+                         "--config", "target_types=[hydro]")
+        return re.findall(r"sph run impact [^>]*", proc.stdout + proc.stderr)
+    switch, constant = sph_commands("paper_fig5_1e4_switch"), sph_commands("paper_fig5_1e4")
+    assert len(switch) == len(constant) == 20
+    assert all("--set artificial_viscosity.switch=morris_monaghan" in c for c in switch)
+    assert not any("artificial_viscosity" in c for c in constant)
+    q_r = lambda cmds: sorted(re.search(r"impact.Q_R=(\S+)", c).group(1) for c in cmds)
+    assert q_r(switch) == q_r(constant)
 
 
 def test_slurm_profile_dry_run(tmp_path):
