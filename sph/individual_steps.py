@@ -79,7 +79,7 @@ C_a sqrt(h / |a_grav|) / k caps the cycle.
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
+from numba import njit, prange
 
 from sph.diagnostics import NumericalInstability
 from sph.errors import SceneError
@@ -153,24 +153,70 @@ def _raise_level(p, new_level, tick, starts_now, level, tick_begin, new_length):
     return True
 
 
+@njit(cache=True, parallel=True)
+def _contrast_needs(active, max_difference, level, position, smoothing_length, neighbours,
+                    neighbour_start, neighbour_count, support, wanted, coarse):
+    """For each particle ``active[a]``, from the levels as they are: ``wanted[a]``, the level
+    its finest neighbour inside the support requires (its own level if none is more than
+    ``max_difference`` finer), and ``coarse[a]``, whether a neighbour inside the support is
+    more than ``max_difference`` coarser. Each row is written by its own iteration, so
+    the pass runs in parallel; only the neighbours that can break the limit pay for the
+    distance test."""
+    for a in prange(active.shape[0]):
+        i = active[a]
+        finest = level[i] + max_difference
+        lowest_allowed = level[i] - max_difference
+        has_coarse = False
+        for k in range(neighbour_count[i]):
+            j = neighbours[neighbour_start[i] + k]
+            lj = level[j]
+            if lj > finest:
+                if _within_support(position, smoothing_length, i, j, support):
+                    finest = lj
+            elif lj < lowest_allowed and not has_coarse:
+                if _within_support(position, smoothing_length, i, j, support):
+                    has_coarse = True
+        wanted[a] = finest - max_difference
+        coarse[a] = has_coarse
+
+
 @njit(cache=True)
 def limit_level_contrast(active, starts_now, tick, max_difference, level, tick_begin,
-                         new_length, position, smoothing_length, neighbours, neighbour_count,
-                         support):
+                         new_length, position, smoothing_length, neighbours, neighbour_start,
+                         neighbour_count, support):
     """Saitoh & Makino (2009): raise levels until no particle's level is more than
     ``max_difference`` below a neighbour's (pairs inside the support). Starts from the
     particles ``active`` (their new levels just set); woken particles are checked in turn.
-    Serial: it writes other particles' levels. Returns the number of level raises."""
+
+    Raises only ever refine, and each is forced by a pair, so the result is the least set
+    of levels above the starting ones that meets the limit on every pair reached from
+    ``active``: it does not depend on the order the particles are visited in. That lets
+    the scan of the active particles' own lists, which is most of the work and finds
+    nothing to do for almost all of them, run in parallel (:func:`_contrast_needs`);
+    the particles it flags (raised, or with a neighbour too coarse) and the chains they
+    start are then worked off serially, because a raise writes another particle's level.
+    Returns the number of level raises (which, unlike the levels and the shortened
+    steps, depends on the visiting order)."""
     n = level.shape[0]
+    n_active = active.shape[0]
+    wanted = np.empty(n_active, dtype=np.int64)
+    coarse = np.empty(n_active, dtype=np.bool_)
+    _contrast_needs(active, max_difference, level, position, smoothing_length, neighbours,
+                    neighbour_start, neighbour_count, support, wanted, coarse)
     queue = np.empty(n, dtype=np.int64)
     queued = np.zeros(n, dtype=np.bool_)
     head = 0
     size = 0
-    for a in range(active.shape[0]):
-        queue[size] = active[a]
-        queued[active[a]] = True
-        size += 1
     raises = 0
+    for a in range(n_active):
+        i = active[a]
+        if _raise_level(i, wanted[a], tick, starts_now, level, tick_begin, new_length):
+            raises += 1
+            coarse[a] = True        # its finer level may now be too fine for a neighbour
+        if coarse[a] and not queued[i]:
+            queue[size] = i
+            queued[i] = True
+            size += 1
     while size > 0:
         i = queue[head]
         head = (head + 1) % n
@@ -178,7 +224,7 @@ def limit_level_contrast(active, starts_now, tick, max_difference, level, tick_b
         queued[i] = False
         finest = level[i]
         for k in range(neighbour_count[i]):
-            j = neighbours[i, k]
+            j = neighbours[neighbour_start[i] + k]
             # the integer test first: the distance only matters for a finer neighbour
             if level[j] > finest and _within_support(position, smoothing_length, i, j,
                                                      support):
@@ -188,7 +234,7 @@ def limit_level_contrast(active, starts_now, tick, max_difference, level, tick_b
             raises += 1
         need = level[i] - max_difference
         for k in range(neighbour_count[i]):
-            j = neighbours[i, k]
+            j = neighbours[neighbour_start[i] + k]
             if level[j] >= need or not _within_support(position, smoothing_length, i, j,
                                                        support):
                 continue
@@ -385,7 +431,8 @@ class HierarchicalSteps:
         from sph.kernels import SUPPORT
         limit_level_contrast(active, starts_now, tick, self.max_level_difference, self.level,
                              tick_begin, new_length, p.position, p.smoothing_length,
-                             sim.neighbours.neighbours, sim.neighbours.neighbour_count,
+                             sim.neighbours.neighbours, sim.neighbours.neighbour_start,
+                             sim.neighbours.neighbour_count,
                              SUPPORT)
         finest = int(np.max(self.level[active])) if active.size else 0
         self._check_collapse(active, cycle, finest)

@@ -23,9 +23,16 @@ its growth of h exceeds its skin, and only the lists of those particles when the
 (:class:`NeighbourList`); the SPH loops filter by distance.
 
 Each particle's list is written by that particle's own parallel iteration only (gather).
-The list has a fixed capacity per particle (plus one spare slot the branch-free candidate
-test writes to once it is full); when a particle has more neighbours the caller grows the
-capacity and searches again, up to a hard limit that is reported as neighbour overflow.
+The lists are stored one after another in one array (compressed rows): particle i's row
+starts at ``neighbour_start[i]`` and holds up to ``neighbour_start[i + 1] -
+neighbour_start[i] - 1`` entries, plus one spare slot the branch-free candidate test writes
+to once the row is full. Each full build sizes every row to its own list plus headroom for
+the repairs (:data:`ROW_HEADROOM`, :data:`ROW_SLACK`), so the lists take memory in
+proportion to the pairs, not to the largest list: in the 1e6-particle Fig. 4 collision a
+few hot particles with ~800 candidates had made every one of the 1e6 fixed-width rows
+985 slots wide, 3.9 GB for lists of 75 entries on average (benchmarks/memory/README.md,
+session 17). A particle with more candidates than its row holds is searched again in a
+wider row, up to a hard limit that is reported as neighbour overflow.
 
 Positions are always stored with three components (unused ones are zero), so the loops are
 the same for 1, 2 and 3 dimensions.
@@ -360,7 +367,7 @@ def _fill_neighbours(position, smoothing_length, dim, order, cell_key, cell_star
                      level_cell_offset, level_size, level_hmax, level_extent, lo,
                      level_key_base, level_dense_offset, dense_first_cell,
                      level_row_offset, row_first_cell, reach_factor,
-                     neighbours, neighbour_count, wanted):
+                     neighbours, neighbour_start, neighbour_count, wanted):
     """Loop over occupied cells in parallel (CELLS_PER_TASK cells a task); the particles of
     one cell share their candidate rows (found once per cell from the cell's bounding box),
     and the candidates are read from a copy of (x, y, z, reach) in cell order, so the inner
@@ -369,9 +376,6 @@ def _fill_neighbours(position, smoothing_length, dim, order, cell_key, cell_star
     empty array fills every list; else a flag per particle, and only the flagged particles'
     lists are filled (cells without one are skipped: the grid repair)."""
     n = position.shape[0]
-    # the last column is a spare slot: once a particle's list is full, the candidates still
-    # to be tested are written there, never over a neighbour (the caller then grows it)
-    last = neighbours.shape[1] - 1
     n_levels = level_size.shape[0]
     n_cells = cell_key.shape[0]
     xyzh = np.empty((n, 4))
@@ -501,6 +505,11 @@ def _fill_neighbours(position, smoothing_length, dim, order, cell_key, cell_star
                 yi = xyzh[p, 1]
                 zi = xyzh[p, 2]
                 reach_i = xyzh[p, 3]
+                # the row's last slot is a spare: once the row is full, the candidates still
+                # to be tested are written there, never over a neighbour (the caller then
+                # gives the particle a wider row)
+                base = neighbour_start[i]
+                last = neighbour_start[i + 1] - base - 1
                 count = 0
                 for r in range(n_runs):
                     for q in range(runs[r, 0], runs[r, 1]):
@@ -512,7 +521,7 @@ def _fill_neighbours(position, smoothing_length, dim, order, cell_key, cell_star
                         # branch-free: write every candidate to the next free slot and
                         # advance only for a neighbour (about half the candidates are,
                         # at random, which a branch would mispredict)
-                        neighbours[i, min(count, last)] = order[q]
+                        neighbours[base + min(count, last)] = order[q]
                         count += (r2 < reach_ij * reach_ij) & (q != p)
                 neighbour_count[i] = count
 
@@ -528,8 +537,16 @@ MAX_REPAIRED_FRACTION = 0.25
 #: lists are supersets), and every pair loop pays for them. A build resets the count, so
 #: lists that grew because the matter was compressed are not rebuilt again and again.
 MAX_LIST_GROWTH = 0.1
+#: Each full build gives particle i a row of ``ROW_HEADROOM * count_i + ROW_SLACK``
+#: entries: room for the particles that repairs append before the next build (a repair
+#: that would overflow a row first widens the rows it needs, with the same headroom:
+#: :meth:`NeighbourList._widen_rows`).
+ROW_HEADROOM = 1.25
+ROW_SLACK = 8
 #: ``wanted`` argument of :func:`_fill_neighbours` that fills every list (a full build)
 EVERY_LIST = np.zeros(0, dtype=np.bool_)
+#: ``skip`` argument of :func:`_copy_rows` that copies every list
+NO_ROW = EVERY_LIST
 
 
 @njit(cache=True, parallel=True)
@@ -557,7 +574,7 @@ def _skin_violations(position, smoothing_length, position_at_build, reach_at_bui
 
 
 @njit(cache=True)
-def _incoming(repaired, is_repaired, neighbours, neighbour_count):
+def _incoming(repaired, is_repaired, neighbours, neighbour_start, neighbour_count):
     """For every particle j that the new list of a repaired particle i holds and that was
     not repaired itself: the repaired i's, as a compressed table (``start[j]`` to
     ``start[j + 1]`` in ``source``), in the order of ``repaired``. Serial: it sorts pairs by
@@ -567,7 +584,7 @@ def _incoming(repaired, is_repaired, neighbours, neighbour_count):
     for k in range(repaired.shape[0]):
         b = repaired[k]
         for m in range(neighbour_count[b]):
-            j = neighbours[b, m]
+            j = neighbours[neighbour_start[b] + m]
             if not is_repaired[j]:
                 start[j + 1] += 1
     for j in range(n):
@@ -577,7 +594,7 @@ def _incoming(repaired, is_repaired, neighbours, neighbour_count):
     for k in range(repaired.shape[0]):
         b = repaired[k]
         for m in range(neighbour_count[b]):
-            j = neighbours[b, m]
+            j = neighbours[neighbour_start[b] + m]
             if not is_repaired[j]:
                 source[filled[j]] = b
                 filled[j] += 1
@@ -585,16 +602,18 @@ def _incoming(repaired, is_repaired, neighbours, neighbour_count):
 
 
 @njit(cache=True, parallel=True)
-def _insert_incoming(start, source, neighbours, neighbour_count, capacity):
+def _insert_incoming(start, source, neighbours, neighbour_start, neighbour_count):
     """Append to each list the repaired particles that now reach it and it does not hold
     yet (gather: iteration j writes only j's list); the number of lists that would exceed
-    ``capacity`` (then the caller rebuilds all)."""
+    their row (then the caller rebuilds all)."""
     n = neighbour_count.shape[0]
     full = 0
     for j in prange(n):
         if start[j] == start[j + 1]:
             continue
         count = neighbour_count[j]
+        base = neighbour_start[j]
+        capacity = neighbour_start[j + 1] - base - 1
         over = 0
         for s in range(start[j], start[j + 1]):
             b = source[s]
@@ -602,11 +621,11 @@ def _insert_incoming(start, source, neighbours, neighbour_count, capacity):
             # at the first (benchmarks/impact/README.md, session 16)
             held = 0
             for m in range(count):
-                held += neighbours[j, m] == b
+                held += neighbours[base + m] == b
             if held:
                 continue
             if count < capacity:
-                neighbours[j, count] = b
+                neighbours[base + count] = b
                 count += 1
             else:
                 over = 1
@@ -616,9 +635,10 @@ def _insert_incoming(start, source, neighbours, neighbour_count, capacity):
 
 
 class NeighbourList:
-    """Fixed-capacity neighbour lists with an optional skin (a Verlet list).
+    """Neighbour lists in compressed rows, with an optional skin (a Verlet list).
 
-    ``neighbours[i, :neighbour_count[i]]`` are the indices of the particles j != i with
+    ``row(i)``, i.e. ``neighbours[neighbour_start[i]:][:neighbour_count[i]]``, are the
+    indices of the particles j != i with
     ``r_ij < (1 + skin) SUPPORT h_ij`` at the last build: a superset of the pairs inside
     the support, which the SPH loops filter by distance. :meth:`update` keeps the lists
     while no particle has moved, or grown its h, by more than the skin allows
@@ -647,21 +667,39 @@ class NeighbourList:
                  skin: float = 0.0):   # a bare list has no skin; scenes get DEFAULT_NEIGHBOUR_SKIN
         if skin < 0.0:
             raise ValueError(f"neighbour skin must be >= 0, got {skin}")
+        # the row width of a first build (rows are then sized to their lists)
         self.capacity = int(capacity)
         self.max_neighbours = int(max_neighbours)
         self.skin = float(skin)
-        # int32 indices: half the memory traffic of every neighbour loop (N < 2^31)
-        self.neighbours = np.empty((n, self.capacity + 1), dtype=np.int32)
-        self.neighbour_count = np.zeros(n, dtype=np.int64)
+        self._uniform_rows(n)
         self.order = np.arange(n)
         self.builds = 0
         self.repairs = 0
+        self.widenings = 0           # repairs that had to widen rows
         self._valid = False
         self._dim = 3                    # of the last build; repairs search in it too
         self._position_at_build = np.empty((0, 3))
         self._reach_at_build = np.empty(0)
         self._violates = np.zeros(0, dtype=np.bool_)
         self._entries_at_build = 0
+
+    def _uniform_rows(self, n: int) -> None:
+        """Rows of :attr:`capacity` entries each, empty (before a first build)."""
+        self.neighbour_start = row_layout(np.full(n, self.capacity, dtype=np.int64))
+        # int32 indices: half the memory traffic of every neighbour loop (N < 2^31)
+        self.neighbours = np.empty(int(self.neighbour_start[n]), dtype=np.int32)
+        self.neighbour_count = np.zeros(n, dtype=np.int64)
+
+    def row(self, i: int) -> np.ndarray:
+        """Particle i's list (a view)."""
+        start = int(self.neighbour_start[i])
+        return self.neighbours[start:start + int(self.neighbour_count[i])]
+
+    @property
+    def slots(self) -> int:
+        """Entries the rows can hold in all (spare slots included): the lists' memory is
+        4 bytes each."""
+        return int(self.neighbours.shape[0])
 
     def invalidate(self) -> None:
         """Force a rebuild at the next :meth:`update` (particle indices changed)."""
@@ -690,8 +728,10 @@ class NeighbourList:
     def _repair(self, which: np.ndarray, position: np.ndarray, smoothing_length: np.ndarray
                 ) -> bool:
         """New records and lists for the particles ``which``, appended to the lists of
-        their halo (class docstring); False if a list would overflow its capacity (then the
-        caller rebuilds all, which widens the lists)."""
+        their halo (class docstring). A list that outgrows its row gets a wider one
+        (:meth:`_widen_rows`, an O(N) copy, instead of the full build a fixed width
+        needed); False only if a list exceeds the hard limit (the caller's full build
+        then reports the overflow)."""
         which = np.ascontiguousarray(which, dtype=np.int64)
         self._position_at_build[which] = position
         self._reach_at_build[which] = 0.5 * SUPPORT * (1.0 + self.skin) * smoothing_length
@@ -702,47 +742,83 @@ class NeighbourList:
         is_repaired = np.zeros(reach.shape[0], dtype=np.bool_)
         is_repaired[which] = True
         _fill_neighbours(records, reach, self._dim, *cells, 1.0, self.neighbours,
-                         self.neighbour_count, is_repaired)
-        if which.size and int(self.neighbour_count[which].max()) > self.capacity:
-            self._valid = False
-            return False
+                         self.neighbour_start, self.neighbour_count, is_repaired)
+        truncated = np.zeros(reach.shape[0], dtype=np.bool_)
+        truncated[which] = (self.neighbour_count[which]
+                            > row_capacity(self.neighbour_start)[which])
+        if truncated.any():
+            if int(self.neighbour_count[which].max()) > self._hard_limit():
+                self._valid = False
+                return False
+            # the truncated lists are searched again in their wider rows
+            self._widen_rows(self.neighbour_count, truncated)
+            _fill_neighbours(records, reach, self._dim, *cells, 1.0, self.neighbours,
+                             self.neighbour_start, self.neighbour_count, truncated)
         # the pair test is symmetric, so the lists that must now hold a repaired particle
         # are exactly those its new list names: append it there (where not held already)
         # instead of searching those lists afresh, which cost three times the repair itself
         # (the halo is ~3x the repaired set; benchmarks/impact/README.md, session 15)
-        start, source = _incoming(which, is_repaired, self.neighbours, self.neighbour_count)
-        if _insert_incoming(start, source, self.neighbours, self.neighbour_count,
-                            self.capacity):
-            self._valid = False
-            return False
+        start, source = _incoming(which, is_repaired, self.neighbours, self.neighbour_start,
+                                  self.neighbour_count)
+        if _insert_incoming(start, source, self.neighbours, self.neighbour_start,
+                            self.neighbour_count):
+            # rows wide enough for all their incoming particles; appending again is
+            # idempotent (the ones appended already are held and skipped)
+            self._widen_rows(self.neighbour_count + np.diff(start), NO_ROW)
+            if _insert_incoming(start, source, self.neighbours, self.neighbour_start,
+                                self.neighbour_count):
+                self._valid = False
+                return False
         # the records' cell order serves the next spatial re-sort as well as a build's would
         self.order = cells[0]
         self.repairs += 1
         return True
 
+    def _hard_limit(self) -> int:
+        # the hard limit is on neighbours inside the support; a list with a skin may hold
+        # up to (1 + skin)^3 times as many candidates
+        return int(self.max_neighbours * (1.0 + self.skin) ** 3)
+
+    def _widen_rows(self, needed: np.ndarray, skip: np.ndarray) -> None:
+        """Give every row room for ``needed`` entries with the headroom of a build (rows
+        already wider keep their width) and copy the lists, except those flagged ``skip``
+        (truncated lists, to be searched again)."""
+        cap = row_capacity(self.neighbour_start)
+        new_start = row_layout(np.maximum(cap, (needed * ROW_HEADROOM).astype(np.int64)
+                                          + ROW_SLACK))
+        new = np.empty(int(new_start[-1]), dtype=np.int32)
+        _copy_rows(self.neighbours, self.neighbour_start, self.neighbour_count, new,
+                   new_start, skip)
+        self.neighbours, self.neighbour_start = new, new_start
+        self.widenings += 1
+
     def build(self, position: np.ndarray, smoothing_length: np.ndarray, dim: int) -> None:
         n = position.shape[0]
-        if self.neighbours.shape[0] != n:
-            self.neighbours = np.empty((n, self.capacity + 1), dtype=np.int32)
-            self.neighbour_count = np.zeros(n, dtype=np.int64)
+        if self.neighbour_count.shape[0] != n:
+            self._uniform_rows(n)
         self._dim = int(dim)
         cells = build_cells(position, smoothing_length, dim)
         self.order = cells[0]
         reach_factor = 0.5 * SUPPORT * (1.0 + self.skin)
-        # the hard limit is on neighbours inside the support; a list with a skin may hold
-        # up to (1 + skin)^3 times as many candidates
-        limit = int(self.max_neighbours * (1.0 + self.skin) ** 3)
-        while True:
+        limit = self._hard_limit()
+        _fill_neighbours(position, smoothing_length, dim, *cells, reach_factor,
+                         self.neighbours, self.neighbour_start, self.neighbour_count,
+                         EVERY_LIST)
+        count = self.neighbour_count
+        if n and int(count.max()) > limit:
+            worst = int(np.argmax(count))
+            raise NeighbourOverflow(worst, int(count[worst]), limit)
+        # every row sized to its own list plus the repairs' headroom (grown or shrunk):
+        # the lists that fitted are copied, those that did not are searched again
+        truncated = count > row_capacity(self.neighbour_start)
+        new_start = row_layout((count * ROW_HEADROOM).astype(np.int64) + ROW_SLACK)
+        new = np.empty(int(new_start[n]), dtype=np.int32)
+        _copy_rows(self.neighbours, self.neighbour_start, count, new, new_start, truncated)
+        self.neighbours, self.neighbour_start = new, new_start
+        if truncated.any():
             _fill_neighbours(position, smoothing_length, dim, *cells, reach_factor,
-                             self.neighbours, self.neighbour_count, EVERY_LIST)
-            most = int(self.neighbour_count.max()) if n else 0
-            if most <= self.capacity:
-                break
-            if most > limit:
-                worst = int(np.argmax(self.neighbour_count))
-                raise NeighbourOverflow(worst, most, limit)
-            self.capacity = min(limit, int(most * 1.25) + 8)
-            self.neighbours = np.empty((n, self.capacity + 1), dtype=np.int32)
+                             self.neighbours, self.neighbour_start, self.neighbour_count,
+                             truncated)
         self.builds += 1
         if self.skin > 0.0:
             self._position_at_build = position.copy()
@@ -756,8 +832,10 @@ class NeighbourList:
         the same neighbours in the same order as the uninterrupted one, bit for bit."""
         if not (self._valid and self.skin > 0.0):
             return {}
-        return {"lists": _pack_lists(self.neighbours, self.neighbour_count),
+        return {"lists": _pack_lists(self.neighbours, self.neighbour_start,
+                                     self.neighbour_count),
                 "count": self.neighbour_count,
+                "start": self.neighbour_start,
                 "record_position": self._position_at_build,
                 "record_reach": self._reach_at_build,
                 "capacity": np.array(self.capacity, dtype=np.int64),
@@ -771,9 +849,15 @@ class NeighbourList:
             return
         count = np.array(state["count"], dtype=np.int64)
         self.capacity = int(state["capacity"])
-        self.neighbours = np.empty((count.shape[0], self.capacity + 1), dtype=np.int32)
+        if "start" in state:
+            self.neighbour_start = np.array(state["start"], dtype=np.int64)
+        else:
+            # a checkpoint of the fixed-width lists: rows of its one width
+            self.neighbour_start = row_layout(np.full(count.shape[0], self.capacity,
+                                                      dtype=np.int64))
+        self.neighbours = np.empty(int(self.neighbour_start[-1]), dtype=np.int32)
         self.neighbour_count = count
-        _unpack_lists(state["lists"], count, self.neighbours)
+        _unpack_lists(state["lists"], count, self.neighbours, self.neighbour_start)
         # copies: repairs update the records in place
         self._position_at_build = np.array(state["record_position"], dtype=np.float64)
         self._reach_at_build = np.array(state["record_reach"], dtype=np.float64)
@@ -783,24 +867,54 @@ class NeighbourList:
 
 
 @njit(cache=True)
-def _pack_lists(neighbours, neighbour_count):
+def _pack_lists(neighbours, neighbour_start, neighbour_count):
     """The lists' entries one after another (``neighbour_count[i]`` for particle i)."""
     out = np.empty(neighbour_count.sum(), dtype=np.int32)
     k = 0
     for i in range(neighbour_count.shape[0]):
+        base = neighbour_start[i]
         for m in range(neighbour_count[i]):
-            out[k] = neighbours[i, m]
+            out[k] = neighbours[base + m]
             k += 1
     return out
 
 
 @njit(cache=True)
-def _unpack_lists(packed, neighbour_count, neighbours):
+def _unpack_lists(packed, neighbour_count, neighbours, neighbour_start):
     k = 0
     for i in range(neighbour_count.shape[0]):
+        base = neighbour_start[i]
         for m in range(neighbour_count[i]):
-            neighbours[i, m] = packed[k]
+            neighbours[base + m] = packed[k]
             k += 1
+
+
+def row_layout(capacity: np.ndarray) -> np.ndarray:
+    """``neighbour_start`` of rows holding ``capacity[i]`` entries each, plus the spare
+    slot of :func:`_fill_neighbours`."""
+    start = np.zeros(capacity.shape[0] + 1, dtype=np.int64)
+    np.cumsum(capacity + 1, out=start[1:])
+    return start
+
+
+def row_capacity(neighbour_start: np.ndarray) -> np.ndarray:
+    """Entries each row can hold (its spare slot excluded)."""
+    return np.diff(neighbour_start) - 1
+
+
+@njit(cache=True, parallel=True)
+def _copy_rows(neighbours, neighbour_start, neighbour_count, new, new_start, skip):
+    """Copy each list into its row of the new layout, except the rows flagged ``skip``
+    (lists that did not fit their old row and are searched again; an empty ``skip``
+    copies all)."""
+    copy_all = skip.shape[0] == 0
+    for i in prange(neighbour_count.shape[0]):
+        if not copy_all and skip[i]:
+            continue
+        a = neighbour_start[i]
+        b = new_start[i]
+        for m in range(neighbour_count[i]):
+            new[b + m] = neighbours[a + m]
 
 
 @njit(cache=True, parallel=True)

@@ -58,8 +58,8 @@ class FluidScheme:
         previous = (sim.density_rate.copy() if sim.density_grad_h else sim.density_rate)
         fluid.fluid_density_pass(sim.kernel, sim.density_grad_h, sim.dim, sim.density_mode,
                                  p.position, p.velocity, p.mass, p.smoothing_length, p.density,
-                                 nb.neighbours, nb.neighbour_count, previous, sim.density_rate,
-                                 sim.divergence, sim.curl, sim.pair_count, sim.active)
+                                 nb.neighbours, nb.neighbour_start, nb.neighbour_count, previous,
+                                 sim.density_rate, sim.divergence, sim.curl, sim.pair_count, sim.active)
 
     def force_pass(self, sim):
         p = sim.particles
@@ -68,7 +68,8 @@ class FluidScheme:
         fluid.fluid_force_pass(sim.kernel, sim.conductivity > 0.0, sim.dim, p.position,
                                p.velocity, p.mass, p.smoothing_length, p.density, p.pressure,
                                p.sound_speed, sim.divergence, sim.curl, nb.neighbours,
-                               nb.neighbour_count, sim.av_alpha, sim.av_beta, sim.balsara,
+                               nb.neighbour_start, nb.neighbour_count, sim.av_alpha, sim.av_beta,
+                               sim.balsara,
                                sim.use_switch, sim.viscosity_alpha,
                                p.specific_internal_energy, sim.conductivity, sim.acceleration,
                                sim.energy_rate, sim.signal_speed, sim.active)

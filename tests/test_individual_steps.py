@@ -143,12 +143,13 @@ def test_level_contrast_is_limited():
     position = np.zeros((n, 3))
     position[:, 0] = np.arange(n, dtype=float)
     h = np.full(n, 0.6)          # support 2h = 1.2: nearest neighbours only
-    neighbours = np.zeros((n, 3), dtype=np.int32)
+    neighbours = np.zeros(3 * n, dtype=np.int32)           # rows of 2 entries and a spare
+    start = 3 * np.arange(n + 1)
     count = np.zeros(n, dtype=np.int64)
     for i in range(n):
         for j in (i - 1, i + 1):
             if 0 <= j < n:
-                neighbours[i, count[i]] = j
+                neighbours[start[i] + count[i]] = j
                 count[i] += 1
     level = np.full(n, 2, dtype=np.int64)
     level[10] = 8
@@ -160,7 +161,7 @@ def test_level_contrast_is_limited():
     starts_now = np.zeros(n, dtype=np.bool_)
     starts_now[10] = True
     limit_level_contrast(np.array([10]), starts_now, tick, 2, level, begin, new_length,
-                         position, h, neighbours, count, SUPPORT)
+                         position, h, neighbours, start, count, SUPPORT)
     assert np.all(np.abs(np.diff(level)) <= 2)
     assert level[9] == 6 and level[8] == 4 and level[7] == 2
     step6 = CYCLE_TICKS >> 6

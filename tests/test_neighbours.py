@@ -25,7 +25,7 @@ def test_equals_brute_force(dim):
     assert np.array_equal(nl.neighbour_count, counts)
     # the sets are identical, not only the counts
     for i in range(0, pos.shape[0], 37):
-        found = set(nl.neighbours[i, : nl.neighbour_count[i]].tolist())
+        found = set(nl.row(i).tolist())
         d = np.linalg.norm(pos - pos[i], axis=1)
         reach = 0.5 * SUPPORT * (h + h[i])
         expected = set(np.nonzero((d < reach) & (np.arange(len(h)) != i))[0].tolist())
@@ -63,7 +63,7 @@ def test_each_cell_lookup_gives_the_brute_force_lists():
         assert np.array_equal(nl.neighbour_count, brute_force_neighbour_count(pos, h))
         assert nl.neighbour_count.sum() > n // 10        # there are pairs to find
         for i in range(0, n, 29):
-            found = set(nl.neighbours[i, : nl.neighbour_count[i]].tolist())
+            found = set(nl.row(i).tolist())
             d = np.linalg.norm(pos - pos[i], axis=1)
             expected = set(np.nonzero((d < 0.5 * SUPPORT * (h + h[i]))
                                       & (np.arange(n) != i))[0].tolist())
@@ -104,7 +104,7 @@ def test_symmetric():
     nl.build(pos, h, 3)
     pairs = set()
     for i in range(pos.shape[0]):
-        for j in nl.neighbours[i, : nl.neighbour_count[i]]:
+        for j in nl.row(i):
             pairs.add((i, int(j)))
     assert all((j, i) in pairs for i, j in pairs)
 
@@ -141,7 +141,7 @@ def test_full_list_keeps_every_neighbour():
     assert nl.capacity == counts.max()          # no regrowth was needed
     assert np.array_equal(nl.neighbour_count, counts)
     for i in range(pos.shape[0]):
-        found = sorted(nl.neighbours[i, : nl.neighbour_count[i]].tolist())
+        found = sorted(nl.row(i).tolist())
         d = np.linalg.norm(pos - pos[i], axis=1)
         expected = np.nonzero((d < 0.5 * SUPPORT * (h + h[i])) & (np.arange(len(h)) != i))[0]
         assert found == expected.tolist()
@@ -164,7 +164,7 @@ def test_skin_list_is_reused_and_stays_a_superset():
         rebuilt = nl.update(pos, h, 3)
         assert rebuilt is False, f"step {step}: rebuilt although inside the skin"
         for i in range(0, pos.shape[0], 7):
-            listed = set(nl.neighbours[i, : nl.neighbour_count[i]].tolist())
+            listed = set(nl.row(i).tolist())
             d = np.linalg.norm(pos - pos[i], axis=1)
             inside = np.nonzero((d < 0.5 * SUPPORT * (h + h[i])) & (np.arange(len(h)) != i))[0]
             assert set(inside.tolist()) <= listed
@@ -184,7 +184,7 @@ def _check_lists(nl, pos, h):
     """Every pair inside the support is listed (both ways), and no row holds a duplicate."""
     n = pos.shape[0]
     for i in range(n):
-        row = nl.neighbours[i, : nl.neighbour_count[i]]
+        row = nl.row(i)
         assert len(set(row.tolist())) == row.size, f"duplicate in the list of {i}"
         d = np.linalg.norm(pos - pos[i], axis=1)
         inside = np.nonzero((d < 0.5 * SUPPORT * (h + h[i])) & (np.arange(n) != i))[0]
@@ -254,7 +254,7 @@ def test_repair_appends_to_the_halo_and_leaves_other_lists_alone():
     skin = 0.1
     nl = NeighbourList(pos.shape[0], skin=skin)
     nl.update(pos, h, 3)
-    before = [nl.neighbours[i, : nl.neighbour_count[i]].copy() for i in range(pos.shape[0])]
+    before = [nl.row(i).copy() for i in range(pos.shape[0])]
     rng = np.random.default_rng(4)
     jumpers = rng.choice(pos.shape[0], size=15, replace=False)
     pos = pos.copy()
@@ -267,7 +267,7 @@ def test_repair_appends_to_the_halo_and_leaves_other_lists_alone():
     for i in range(pos.shape[0]):
         if i in moved:
             continue
-        row = nl.neighbours[i, : nl.neighbour_count[i]]
+        row = nl.row(i)
         old = before[i]
         # the old entries first, unchanged, then the moved particles that now reach i
         assert np.array_equal(row[: old.size], old), f"list {i} was rewritten"
@@ -278,34 +278,68 @@ def test_repair_appends_to_the_halo_and_leaves_other_lists_alone():
         assert reaching <= set(row.tolist()), f"list {i} lacks a moved particle"
 
 
-def test_repair_that_would_overflow_a_list_rebuilds_all():
-    # the lists have a fixed width: when appending the moved particles would overflow one,
-    # the repair gives up and every list is rebuilt (wider), still holding every pair
+def test_repair_that_would_overflow_a_row_widens_it_instead_of_rebuilding():
+    # each row has room for ROW_HEADROOM x its list + ROW_SLACK: when appending the moved
+    # particles would overflow one, the repair widens the rows (an O(N) copy) and goes on,
+    # without a full build, and the lists still hold every pair
+    from sph.neighbours import row_capacity
     pos, h = _random_state(3, 800, seed=6)
     skin = 0.1
     nl = NeighbourList(pos.shape[0], skin=skin)
     nl.update(pos, h, 3)
-    width = nl.capacity
     target = int(np.argmax(nl.neighbour_count))
-    # move enough particles onto the fullest particle to exceed its list's width
+    width = int(row_capacity(nl.neighbour_start)[target])
+    # move enough particles onto the fullest particle to exceed its row
     free = width - int(nl.neighbour_count[target])
     far = np.argsort(np.linalg.norm(pos - pos[target], axis=1))[-(free + 5):]
     pos = pos.copy()
     pos[far] = pos[target] + 1e-3 * h[target] * np.random.default_rng(1).random((far.size, 3))
-    builds = nl.builds
+    builds, repairs = nl.builds, nl.repairs
     assert nl.update(pos, h, 3) is True
-    assert nl.builds == builds + 1 and nl.capacity > width
+    assert (nl.builds, nl.repairs) == (builds, repairs + 1) and nl.widenings >= 1
+    assert row_capacity(nl.neighbour_start)[target] > width
+    assert nl.neighbour_count[target] > width
     _check_lists(nl, pos, h)
     # the append itself counts the lists it could not complete and never writes past the
     # width: a full list (3 of 3) offered one new and one held particle
     from sph.neighbours import _insert_incoming
-    lists = np.array([[5, 6, 7, -1], [0, -1, -1, -1]], dtype=np.int32)
+    lists = np.array([5, 6, 7, -1, 0, -1, -1, -1], dtype=np.int32)
+    rows = np.array([0, 4, 8])              # two rows of 3 entries and a spare slot
     count = np.array([3, 1])
     start = np.array([0, 2, 3])
     source = np.array([6, 9, 9], dtype=np.int32)
-    assert _insert_incoming(start, source, lists, count, 3) == 1
-    assert lists[0].tolist() == [5, 6, 7, -1] and count[0] == 3
-    assert lists[1, :2].tolist() == [0, 9] and count[1] == 2
+    assert _insert_incoming(start, source, lists, rows, count) == 1
+    assert lists[:4].tolist() == [5, 6, 7, -1] and count[0] == 3
+    assert lists[4:6].tolist() == [0, 9] and count[1] == 2
+
+
+def test_rows_follow_their_lists_so_one_crowded_particle_costs_only_its_own_row():
+    # a fixed-width layout gave every particle the row of the fullest one: in the 1e6
+    # Fig. 4 collision a few hot particles with ~800 candidates made all rows 985 wide
+    # (3.9 GB). Rows sized to their own lists: one particle with a huge h (seeing ~all
+    # others) takes a long row, the rest keep short ones, and the memory follows the
+    # pairs; when it shrinks back, the next build shrinks its row too.
+    from sph.neighbours import ROW_HEADROOM, ROW_SLACK, row_capacity
+    pos = np.random.default_rng(8).random((1500, 3))       # uniform: ~10 neighbours each
+    h = np.full(pos.shape[0], 0.05)
+    nl = NeighbourList(pos.shape[0], skin=0.1)
+    nl.update(pos, h, 3)
+    typical = nl.slots
+    h_big = h.copy()
+    h_big[7] = 2.0                                   # its support covers the whole box
+    nl.build(pos, h_big, 3)
+    _check_lists(nl, pos, h_big)
+    assert nl.neighbour_count[7] == pos.shape[0] - 1
+    cap = row_capacity(nl.neighbour_start)
+    expected = (nl.neighbour_count * ROW_HEADROOM).astype(np.int64) + ROW_SLACK
+    assert np.array_equal(cap, expected)
+    # every other particle gained at most the one entry (particle 7) in its row
+    others = np.arange(pos.shape[0]) != 7
+    assert nl.slots - typical < 1.3 * pos.shape[0] + 2 * ROW_HEADROOM * pos.shape[0]
+    assert cap[others].max() < 0.1 * cap[7]
+    nl.build(pos, h, 3)
+    _check_lists(nl, pos, h)
+    assert nl.slots == typical
 
 
 def test_lists_grown_by_repairs_are_rebuilt(monkeypatch):
@@ -358,11 +392,27 @@ def test_skin_repairs_restore_exactly_from_a_checkpoint():
     again.restore_state(state, 3)
     assert again.builds == 0 and again.update(pos, h, 3) is False
     assert np.array_equal(again.neighbour_count, nl.neighbour_count)
+    assert np.array_equal(again.neighbour_start, nl.neighbour_start)   # the same rows
     for i in range(pos.shape[0]):
-        c = nl.neighbour_count[i]
-        assert np.array_equal(again.neighbours[i, :c], nl.neighbours[i, :c])
+        assert np.array_equal(again.row(i), nl.row(i))
     # and both go on identically
     pos[0, 2] += SUPPORT * h[0]
     assert nl.update(pos, h, 3) and again.update(pos, h, 3)
-    assert np.array_equal(again.neighbours[0, :again.neighbour_count[0]],
-                          nl.neighbours[0, :nl.neighbour_count[0]])
+    assert np.array_equal(again.row(0), nl.row(0))
+
+
+def test_a_checkpoint_of_fixed_width_lists_restores_into_rows_of_that_width():
+    # checkpoints written before the rows followed their lists hold one capacity: such a
+    # run resumes with every row that wide and the same lists
+    pos, h = _random_state(3, 600, seed=9)
+    nl = NeighbourList(pos.shape[0], skin=0.1)
+    nl.update(pos, h, 3)
+    state = nl.checkpoint_state()
+    del state["start"]
+    state["capacity"] = np.array(int(nl.neighbour_count.max()) + 3)
+    again = NeighbourList(pos.shape[0], skin=0.1)
+    again.restore_state(state, 3)
+    assert again.slots == pos.shape[0] * (int(nl.neighbour_count.max()) + 4)
+    for i in range(pos.shape[0]):
+        assert np.array_equal(again.row(i), nl.row(i))
+    assert again.update(pos, h, 3) is False

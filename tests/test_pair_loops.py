@@ -74,7 +74,7 @@ def test_solid_density_pass_equals_all_pairs():
     pairs = np.zeros(n, dtype=np.int64)
     density = rho.copy()
     solid_density_pass(CUBIC_SPLINE, False, False, 3, pos, vel, mass, h, density,
-                       nl.neighbours, nl.neighbour_count, drho, grad_v, div, curl, pairs,
+                       nl.neighbours, nl.neighbour_start, nl.neighbour_count, drho, grad_v, div, curl, pairs,
                        np.arange(n))
     dx, r, h_ij, w, f, inside = _pairs(pos, h)
     g = f[..., None] * dx                               # grad_i W_ij
@@ -88,7 +88,7 @@ def test_solid_density_pass_equals_all_pairs():
     assert np.array_equal(density, rho)                 # continuity: density untouched
     # summation variant writes sum_j m_j W_ij + m_i W(0, h_i)
     solid_density_pass(CUBIC_SPLINE, True, False, 3, pos, vel, mass, h, density,
-                       nl.neighbours, nl.neighbour_count, drho, grad_v, div, curl, pairs,
+                       nl.neighbours, nl.neighbour_start, nl.neighbour_count, drho, grad_v, div, curl, pairs,
                        np.arange(n))
     self_w = np.array([kernel_value(CUBIC_SPLINE, 3, 0.0, hi) for hi in h])
     assert _close(density, w @ mass + mass * self_w)
@@ -111,7 +111,7 @@ def test_solid_force_pass_equals_all_pairs():
     du = np.zeros(n)
     vsig = np.zeros(n)
     solid_force_pass(CUBIC_SPLINE, False, 3, pos, vel, mass, h, rho, p_eff, s, c, div, curl,
-                     nl.neighbours, nl.neighbour_count, alpha, beta, True, False, np.zeros(1),
+                     nl.neighbours, nl.neighbour_start, nl.neighbour_count, alpha, beta, True, False, np.zeros(1),
                      np.zeros((1, 3, 3)), 4.0, acc, du, vsig, np.arange(n))
     dx, r, h_ij, w, f, inside = _pairs(pos, h)
     g = f[..., None] * dx
@@ -149,7 +149,7 @@ def test_fluid_passes_equal_all_pairs():
     curl = np.zeros(n)
     pairs = np.zeros(n, dtype=np.int64)
     fluid_density_pass(CUBIC_SPLINE, False, 3, DENSITY_CONTINUITY, pos, vel, mass, h, rho,
-                       nl.neighbours, nl.neighbour_count, np.zeros(n), drho, div, curl,
+                       nl.neighbours, nl.neighbour_start, nl.neighbour_count, np.zeros(n), drho, div, curl,
                        pairs, np.arange(n))
     dx, r, h_ij, w, f, inside = _pairs(pos, h)
     g = f[..., None] * dx
@@ -165,7 +165,7 @@ def test_fluid_passes_equal_all_pairs():
     du = np.zeros(n)
     vsig = np.zeros(n)
     fluid_force_pass(CUBIC_SPLINE, False, 3, pos, vel, mass, h, rho, pressure, c, div, curl,
-                     nl.neighbours, nl.neighbour_count, 1.0, 2.0, False, False, np.zeros(1),
+                     nl.neighbours, nl.neighbour_start, nl.neighbour_count, 1.0, 2.0, False, False, np.zeros(1),
                      np.zeros(n), 0.0, acc, du, vsig, np.arange(n))
     vdotx = np.einsum("ija,ija->ij", v_ij, dx)
     mu = h_ij * np.minimum(vdotx, 0) / (r * r + MU_EPSILON * h_ij ** 2)

@@ -54,12 +54,14 @@ def parts(n: int, fraction: float, layout: str, repeats: int) -> dict:
         t.append(time.perf_counter())
         is_repaired = np.zeros(n, dtype=np.bool_)
         is_repaired[which] = True
-        nb._fill_neighbours(records, reach, 3, *cells, 1.0, nl.neighbours, nl.neighbour_count,
-                            is_repaired)
+        nb._fill_neighbours(records, reach, 3, *cells, 1.0, nl.neighbours, nl.neighbour_start,
+                            nl.neighbour_count, is_repaired)
         t.append(time.perf_counter())
-        start, source = nb._incoming(which, is_repaired, nl.neighbours, nl.neighbour_count)
+        start, source = nb._incoming(which, is_repaired, nl.neighbours, nl.neighbour_start,
+                                     nl.neighbour_count)
         t.append(time.perf_counter())
-        nb._insert_incoming(start, source, nl.neighbours, nl.neighbour_count, nl.capacity)
+        nb._insert_incoming(start, source, nl.neighbours, nl.neighbour_start,
+                            nl.neighbour_count)
         t.append(time.perf_counter())
         nl.build(new, h, 3)
         t.append(time.perf_counter())

@@ -277,7 +277,11 @@ def main(argv=None) -> int:
                             for i in range(n)])
     else:
         balsara = np.ones(n)
-    neighbours = nb.neighbours.copy()
+    # the prototype works on fixed-width rows: the compressed lists padded to the longest
+    width = int(nb.neighbour_count.max()) + 1
+    neighbours = np.zeros((n, width), dtype=np.int32)
+    for i in range(n):
+        neighbours[i, :nb.neighbour_count[i]] = nb.row(i)
     upper = np.zeros(n, dtype=np.int64)
     partition_upper(neighbours, nb.neighbour_count, upper)
     t_partition = best(lambda: partition_upper(neighbours, nb.neighbour_count, upper))

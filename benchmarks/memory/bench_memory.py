@@ -43,7 +43,7 @@ wall = time.perf_counter() - t0
 print(json.dumps({"n_particles": sim.particles.n, "peak_rss_bytes":
                   resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024,
                   "build_initialise_step_s": wall,
-                  "neighbour_capacity": int(sim.neighbours.capacity) if hasattr(sim.neighbours, "capacity") else None,
+                  "neighbour_slots_per_particle": sim.neighbours.slots / sim.particles.n,
                   "mean_neighbours": float(sim.pair_count.mean())}))
 """
 
@@ -61,7 +61,7 @@ wall = time.perf_counter() - t0
 summary = json.load(open(os.path.join(out, "summary.json")))
 print(json.dumps({"n_particles": summary["n_particles"], "status": status,
                   "peak_rss_bytes": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024,
-                  "build_initialise_step_s": wall, "neighbour_capacity": None,
+                  "build_initialise_step_s": wall,
                   "mean_neighbours": summary["mean_neighbours"]}))
 """
 

@@ -32,7 +32,7 @@ from numba import njit, prange
 from sph.scheme.artificial_conductivity import conduction_pair
 from sph.scheme.artificial_viscosity import balsara_factor, viscosity_pair
 from sph.scheme.gather import (H, MASS, N_KINEMATIC, VX, VY, VZ, X, Y, Z, gather_kinematics,
-                               n_tasks, task_particles)
+                               n_tasks, task_particles, task_width)
 from sph.kernels import (PAIR_LOOP_FASTMATH, SUPPORT, kernel_gradient_factor, kernel_value,
                       kernel_value_and_gradient_factor, per_kernel)
 from sph.numerics import bits_float, float_bits
@@ -51,7 +51,7 @@ H_RATE = N_KINEMATIC
 
 def _make_fluid_density_pass(kernel, use_grad_h):
     def fluid_density_pass(dim, density_mode, position, velocity, mass, smoothing_length,
-                           density, neighbours, neighbour_count, previous_density_rate,
+                           density, neighbours, neighbour_start, neighbour_count, previous_density_rate,
                            density_rate_out, divergence_out, curl_out, pair_count_out, active):
         """Density (summation, written into ``density``) or its rate (continuity),
         div v and |curl v|, of the particles ``active`` (all of them, ``arange(n)``, with
@@ -77,16 +77,17 @@ def _make_fluid_density_pass(kernel, use_grad_h):
         n_rows = N_KINEMATIC + (2 if use_grad_h else 0)
         for task in prange(n_tasks(n_active)):
             # scratch block of the two-stage loop (sph.scheme.gather)
-            nbr = np.empty((n_rows, neighbours.shape[1]))
             first, end = task_particles(task, n_active)
+            nbr = np.empty((n_rows, task_width(active, first, end, neighbour_count)))
             for a in range(first, end):
                 i = active[a]
                 count = neighbour_count[i]
-                gather_kinematics(nbr, neighbours, i, count, position, velocity,
+                base = neighbour_start[i]
+                gather_kinematics(nbr, neighbours, base, count, position, velocity,
                                   smoothing_length, mass)
                 if use_grad_h:
                     for k in range(count):
-                        j = neighbours[i, k]
+                        j = neighbours[base + k]
                         nbr[H_RATE, k] = (-smoothing_length[j] * previous_density_rate[j]
                                           / (dim * density[j]))
                 hi = smoothing_length[i]
@@ -170,7 +171,7 @@ PRESSURE, ENERGY = N_FLUID_FORCE_ROWS, N_FLUID_FORCE_ROWS + 1
 
 def _make_fluid_force_pass(kernel, use_conductivity):
     def fluid_force_pass(dim, position, velocity, mass, smoothing_length, density,
-                         pressure, sound_speed, divergence, curl, neighbours, neighbour_count,
+                         pressure, sound_speed, divergence, curl, neighbours, neighbour_start, neighbour_count,
                          av_alpha, av_beta, use_balsara, use_switch, viscosity_alpha,
                          specific_internal_energy, conductivity_alpha,
                          acceleration_out, energy_rate_out, signal_speed_out, active):
@@ -197,15 +198,16 @@ def _make_fluid_force_pass(kernel, use_conductivity):
         n_rows = N_FLUID_FORCE_ROWS + (2 if use_conductivity else 0)
         for task in prange(n_tasks(n_active)):
             # scratch block of the two-stage loop (sph.scheme.gather)
-            nbr = np.empty((n_rows, neighbours.shape[1]))
             first, end = task_particles(task, n_active)
+            nbr = np.empty((n_rows, task_width(active, first, end, neighbour_count)))
             for a in range(first, end):
                 i = active[a]
                 count = neighbour_count[i]
-                gather_kinematics(nbr, neighbours, i, count, position, velocity,
+                base = neighbour_start[i]
+                gather_kinematics(nbr, neighbours, base, count, position, velocity,
                                   smoothing_length, mass)
                 for k in range(count):
-                    j = neighbours[i, k]
+                    j = neighbours[base + k]
                     nbr[RHO, k] = density[j]
                     nbr[SPEED, k] = sound_speed[j]
                     nbr[VISCOSITY_FACTOR, k] = balsara[j]

@@ -1,7 +1,7 @@
 """Neighbour gather: the pair loops run in two stages, so that their arithmetic vectorises.
 
 A gather-form pair loop reads each neighbour's fields through its index,
-``position[neighbours[i, k], 0]``. LLVM does not vectorise such a loop on the CPUs this
+``position[neighbours[start_i + k], 0]``. LLVM does not vectorise such a loop on the CPUs this
 code runs on (the indirect loads would need gather instructions its cost model rejects,
 and the support test is a branch), so every pair was evaluated with scalar arithmetic,
 square root and divisions included (checked in the generated assembly: ``vsqrtsd``, no
@@ -20,7 +20,8 @@ Each pass therefore handles particle ``i`` in two stages:
    :data:`sph.kernels.PAIR_LOOP_FASTMATH` allow their reassociation).
 
 The scratch block is allocated once per parallel task of :data:`PARTICLES_PER_TASK`
-particles and reused for each of them; every task writes only its own particles' rows
+particles, as wide as the task's longest list (:func:`task_width`), and reused for each
+of them; every task writes only its own particles' rows
 of the outputs, so the loops stay race-free gathers. The sums are those of the one-stage
 loop in another order (round-off only), and they do not depend on the thread count.
 Measured on the issue-24 basalt impact at 1e4 particles (mid-contact state, one thread):
@@ -48,6 +49,16 @@ def n_tasks(n_active):
 
 
 @njit(cache=True, inline="always")
+def task_width(active, first, end, neighbour_count):
+    """Columns of the scratch block of the task holding ``active[first:end]``: its
+    longest list (rows are sized to their lists, so no common width exists)."""
+    width = 1
+    for a in range(first, end):
+        width = max(width, neighbour_count[active[a]])
+    return width
+
+
+@njit(cache=True, inline="always")
 def task_particles(task, n_active):
     """(first, end): the positions in the active list of task ``task``'s particles."""
     first = task * PARTICLES_PER_TASK
@@ -55,10 +66,12 @@ def task_particles(task, n_active):
 
 
 @njit(cache=True, inline="always")
-def gather_kinematics(nbr, neighbours, i, count, position, velocity, smoothing_length, mass):
-    """Rows X..MASS of ``nbr`` for the first ``count`` candidates of particle ``i``."""
+def gather_kinematics(nbr, neighbours, base, count, position, velocity, smoothing_length,
+                      mass):
+    """Rows X..MASS of ``nbr`` for the ``count`` candidates ``neighbours[base:][:count]``
+    (one particle's row of the compressed lists, :mod:`sph.neighbours`)."""
     for k in range(count):
-        j = neighbours[i, k]
+        j = neighbours[base + k]
         nbr[X, k] = position[j, 0]
         nbr[Y, k] = position[j, 1]
         nbr[Z, k] = position[j, 2]

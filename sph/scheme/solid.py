@@ -43,7 +43,7 @@ from sph.scheme import fluid
 from sph.scheme.artificial_stress import artificial_stress_tensors
 from sph.scheme.artificial_viscosity import balsara_factor, viscosity_pair
 from sph.scheme.gather import (H, MASS, N_KINEMATIC, VX, VY, VZ, X, Y, Z, gather_kinematics,
-                               n_tasks, task_particles)
+                               n_tasks, task_particles, task_width)
 from sph.kernels import (PAIR_LOOP_FASTMATH, SUPPORT, kernel_value,
                       kernel_value_and_gradient_factor, per_kernel)
 from sph.numerics import bits_float, float_bits
@@ -57,7 +57,7 @@ VOLUME = N_KINEMATIC
 
 def _make_solid_density_pass(kernel, summation, corrected):
     def solid_density_pass(dim, position, velocity, mass,
-                           smoothing_length, density, neighbours, neighbour_count,
+                           smoothing_length, density, neighbours, neighbour_start, neighbour_count,
                            density_rate_out, velocity_gradient_out, divergence_out, curl_out,
                            pair_count_out, active):
         """Density (or its rate), the (corrected) velocity gradient, div v and |curl v|
@@ -79,15 +79,16 @@ def _make_solid_density_pass(kernel, summation, corrected):
         n_active = active.shape[0]
         for task in prange(n_tasks(n_active)):
             # scratch block of the two-stage loop (sph.scheme.gather)
-            nbr = np.empty((N_KINEMATIC + 1, neighbours.shape[1]))
             first, end = task_particles(task, n_active)
+            nbr = np.empty((N_KINEMATIC + 1, task_width(active, first, end, neighbour_count)))
             for a in range(first, end):
                 i = active[a]
                 count = neighbour_count[i]
-                gather_kinematics(nbr, neighbours, i, count, position, velocity,
+                base = neighbour_start[i]
+                gather_kinematics(nbr, neighbours, base, count, position, velocity,
                                   smoothing_length, mass)
                 for k in range(count):
-                    nbr[VOLUME, k] = nbr[MASS, k] / density[neighbours[i, k]]
+                    nbr[VOLUME, k] = nbr[MASS, k] / density[neighbours[base + k]]
                 hi = smoothing_length[i]
                 xi = position[i, 0]
                 yi = position[i, 1]
@@ -282,7 +283,7 @@ _COL = np.array([0, 1, 2, 1, 2, 2])
 def _make_solid_force_pass(kernel, use_artificial_stress):
     def solid_force_pass(dim, position, velocity, mass, smoothing_length, density,
                          effective_pressure, deviatoric_stress, longitudinal_speed, divergence,
-                         curl, neighbours, neighbour_count, av_alpha, av_beta, use_balsara,
+                         curl, neighbours, neighbour_start, neighbour_count, av_alpha, av_beta, use_balsara,
                          use_switch, viscosity_alpha, artificial_stress,
                          artificial_stress_exponent,
                          acceleration_out, energy_rate_out, signal_speed_out, active):
@@ -319,15 +320,16 @@ def _make_solid_force_pass(kernel, use_artificial_stress):
         n_rows = N_FORCE_ROWS + (N_ARTIFICIAL_STRESS_ROWS if use_artificial_stress else 0)
         for task in prange(n_tasks(n_active)):
             # scratch block of the two-stage loop (sph.scheme.gather)
-            nbr = np.empty((n_rows, neighbours.shape[1]))
             first, end = task_particles(task, n_active)
+            nbr = np.empty((n_rows, task_width(active, first, end, neighbour_count)))
             for a in range(first, end):
                 i = active[a]
                 count = neighbour_count[i]
-                gather_kinematics(nbr, neighbours, i, count, position, velocity,
+                base = neighbour_start[i]
+                gather_kinematics(nbr, neighbours, base, count, position, velocity,
                                   smoothing_length, mass)
                 for k in range(count):
-                    j = neighbours[i, k]
+                    j = neighbours[base + k]
                     nbr[RHO, k] = density[j]
                     nbr[SPEED, k] = longitudinal_speed[j]
                     nbr[VISCOSITY_FACTOR, k] = balsara[j]
@@ -509,7 +511,7 @@ class SolidScheme:
         solid_density_pass(sim.kernel, sim.density_mode == fluid.DENSITY_SUMMATION,
                            self.corrected, sim.dim, p.position,
                            p.velocity, p.mass, p.smoothing_length, p.density, nb.neighbours,
-                           nb.neighbour_count, sim.density_rate, sim.arrays["velocity_gradient"],
+                           nb.neighbour_start, nb.neighbour_count, sim.density_rate, sim.arrays["velocity_gradient"],
                            sim.divergence, sim.curl, sim.pair_count, sim.active)
 
     def force_pass(self, sim):
@@ -527,7 +529,8 @@ class SolidScheme:
                          p.velocity, p.mass, p.smoothing_length,
                          p.density, sim.arrays["effective_pressure"], p.deviatoric_stress,
                          sim.arrays["longitudinal_speed"], sim.divergence, sim.curl,
-                         nb.neighbours, nb.neighbour_count, sim.av_alpha, sim.av_beta,
+                         nb.neighbours, nb.neighbour_start, nb.neighbour_count, sim.av_alpha,
+                         sim.av_beta,
                          sim.balsara, sim.use_switch, sim.viscosity_alpha,
                          sim.arrays.get("artificial_stress", self._dummy_tensor),
                          self.exponent, sim.acceleration, sim.energy_rate, sim.signal_speed,
