@@ -475,6 +475,10 @@ def build_summary(scene: dict, sim, termination: str, final_row: dict | None,
                                          if sim.particles.n else 0.0),
         "neighbour_builds": int(sim.neighbours.builds),
         "neighbour_repairs": int(sim.neighbours.repairs),
+        "neighbour_row_widenings": int(sim.neighbours.widenings),
+        # the lists' memory at the end (4-byte slots, each row sized to its list)
+        "neighbour_list_bytes_per_particle": (4.0 * sim.neighbours.slots / sim.particles.n
+                                              if sim.particles.n else 0.0),
         "expected_neighbours": sim.expected_neighbours,
         "time_step_limiters": dict(sim.limiter_counts),
         "dominant_limiter": (max(sim.limiter_counts, key=sim.limiter_counts.get)

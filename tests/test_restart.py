@@ -65,6 +65,12 @@ def test_resume_is_bitwise(tmp_path, target_type, skin, substeps):
         # the fast projectile leaves its skin before contact: its lists are repaired, and
         # the checkpoint replays those repairs (sph.neighbours.NeighbourList)
         assert a["neighbour_repairs"] > 0
+        # rows sized to their lists: between the bare entries (the mean candidates of a
+        # reused list are >= the pairs inside the support) and the build's headroom
+        from sph.neighbours import ROW_HEADROOM, ROW_SLACK
+        per = a["neighbour_list_bytes_per_particle"] / 4.0
+        assert a["mean_neighbours"] < per
+        assert per < 2.0 * ROW_HEADROOM * a["mean_neighbours"] + ROW_SLACK + 1
     assert set(fa) == set(fb)
     for name in fa:
         assert np.array_equal(fa[name], fb[name]), name
