@@ -852,9 +852,10 @@ class NeighbourList:
         if "start" in state:
             self.neighbour_start = np.array(state["start"], dtype=np.int64)
         else:
-            # a checkpoint of the fixed-width lists: rows of its one width
-            self.neighbour_start = row_layout(np.full(count.shape[0], self.capacity,
-                                                      dtype=np.int64))
+            # a checkpoint of the fixed-width lists (before session 17), whose one width
+            # may be many times the lists: rows sized to them as a build would size them
+            self.neighbour_start = row_layout((count * ROW_HEADROOM).astype(np.int64)
+                                              + ROW_SLACK)
         self.neighbours = np.empty(int(self.neighbour_start[-1]), dtype=np.int32)
         self.neighbour_count = count
         _unpack_lists(state["lists"], count, self.neighbours, self.neighbour_start)

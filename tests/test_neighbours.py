@@ -401,18 +401,21 @@ def test_skin_repairs_restore_exactly_from_a_checkpoint():
     assert np.array_equal(again.row(0), nl.row(0))
 
 
-def test_a_checkpoint_of_fixed_width_lists_restores_into_rows_of_that_width():
-    # checkpoints written before the rows followed their lists hold one capacity: such a
-    # run resumes with every row that wide and the same lists
+def test_a_checkpoint_of_fixed_width_lists_restores_into_rows_sized_to_them():
+    # checkpoints written before the rows followed their lists hold one capacity (in the
+    # 1e6 run 985 for 75 entries): such a run resumes with the same lists in rows sized
+    # as a build sizes them
+    from sph.neighbours import ROW_HEADROOM, ROW_SLACK, row_capacity
     pos, h = _random_state(3, 600, seed=9)
     nl = NeighbourList(pos.shape[0], skin=0.1)
     nl.update(pos, h, 3)
     state = nl.checkpoint_state()
     del state["start"]
-    state["capacity"] = np.array(int(nl.neighbour_count.max()) + 3)
+    state["capacity"] = np.array(10 * int(nl.neighbour_count.max()))
     again = NeighbourList(pos.shape[0], skin=0.1)
     again.restore_state(state, 3)
-    assert again.slots == pos.shape[0] * (int(nl.neighbour_count.max()) + 4)
+    assert np.array_equal(row_capacity(again.neighbour_start),
+                          (nl.neighbour_count * ROW_HEADROOM).astype(np.int64) + ROW_SLACK)
     for i in range(pos.shape[0]):
         assert np.array_equal(again.row(i), nl.row(i))
     assert again.update(pos, h, 3) is False
