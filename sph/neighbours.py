@@ -605,7 +605,7 @@ def _incoming(repaired, is_repaired, neighbours, neighbour_start, neighbour_coun
 def _insert_incoming(start, source, neighbours, neighbour_start, neighbour_count):
     """Append to each list the repaired particles that now reach it and it does not hold
     yet (gather: iteration j writes only j's list); the number of lists that would exceed
-    their row (then the caller rebuilds all)."""
+    their row (then the caller widens the rows and appends again)."""
     n = neighbour_count.shape[0]
     full = 0
     for j in prange(n):
@@ -783,14 +783,18 @@ class NeighbourList:
         """Give every row room for ``needed`` entries with the headroom of a build (rows
         already wider keep their width) and copy the lists, except those flagged ``skip``
         (truncated lists, to be searched again)."""
-        cap = row_capacity(self.neighbour_start)
-        new_start = row_layout(np.maximum(cap, (needed * ROW_HEADROOM).astype(np.int64)
-                                          + ROW_SLACK))
+        self._move_to_rows(np.maximum(row_capacity(self.neighbour_start), sized_rows(needed)),
+                           skip)
+        self.widenings += 1
+
+    def _move_to_rows(self, capacity: np.ndarray, skip: np.ndarray) -> None:
+        """Lay the rows out anew with ``capacity`` entries each and copy the lists into
+        them, except those flagged ``skip``."""
+        new_start = row_layout(capacity)
         new = np.empty(int(new_start[-1]), dtype=np.int32)
         _copy_rows(self.neighbours, self.neighbour_start, self.neighbour_count, new,
                    new_start, skip)
         self.neighbours, self.neighbour_start = new, new_start
-        self.widenings += 1
 
     def build(self, position: np.ndarray, smoothing_length: np.ndarray, dim: int) -> None:
         n = position.shape[0]
@@ -811,10 +815,7 @@ class NeighbourList:
         # every row sized to its own list plus the repairs' headroom (grown or shrunk):
         # the lists that fitted are copied, those that did not are searched again
         truncated = count > row_capacity(self.neighbour_start)
-        new_start = row_layout((count * ROW_HEADROOM).astype(np.int64) + ROW_SLACK)
-        new = np.empty(int(new_start[n]), dtype=np.int32)
-        _copy_rows(self.neighbours, self.neighbour_start, count, new, new_start, truncated)
-        self.neighbours, self.neighbour_start = new, new_start
+        self._move_to_rows(sized_rows(count), truncated)
         if truncated.any():
             _fill_neighbours(position, smoothing_length, dim, *cells, reach_factor,
                              self.neighbours, self.neighbour_start, self.neighbour_count,
@@ -854,8 +855,7 @@ class NeighbourList:
         else:
             # a checkpoint of the fixed-width lists (before session 17), whose one width
             # may be many times the lists: rows sized to them as a build would size them
-            self.neighbour_start = row_layout((count * ROW_HEADROOM).astype(np.int64)
-                                              + ROW_SLACK)
+            self.neighbour_start = row_layout(sized_rows(count))
         self.neighbours = np.empty(int(self.neighbour_start[-1]), dtype=np.int32)
         self.neighbour_count = count
         _unpack_lists(state["lists"], count, self.neighbours, self.neighbour_start)
@@ -896,6 +896,12 @@ def row_layout(capacity: np.ndarray) -> np.ndarray:
     start = np.zeros(capacity.shape[0] + 1, dtype=np.int64)
     np.cumsum(capacity + 1, out=start[1:])
     return start
+
+
+def sized_rows(count: np.ndarray) -> np.ndarray:
+    """The row capacity a build gives lists of ``count`` entries: ``ROW_HEADROOM * count
+    + ROW_SLACK``."""
+    return (count * ROW_HEADROOM).astype(np.int64) + ROW_SLACK
 
 
 def row_capacity(neighbour_start: np.ndarray) -> np.ndarray:
