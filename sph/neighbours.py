@@ -236,13 +236,13 @@ def build_cells(position, smoothing_length, dim):
             cells_in_box *= max(box_hi[lv, d] - box_lo[lv, d], 0.0) / level_size[lv] + 1.0
         if level_count[lv] < SPARSE_OCCUPANCY * cells_in_box:
             level_size[lv] *= 2.0
+    # the cell coordinates are computed twice (for the extents, then for the keys) rather
+    # than stored: an (N, 3) integer array is 24 bytes per particle at the build's peak
     level_extent = np.ones((n_levels, 3), dtype=np.int64)
-    coords = np.zeros((n, 3), dtype=np.int64)
     for i in range(n):
         lv = level[i]
         for d in range(dim):
             c = np.int64((position[i, d] - lo[d]) / level_size[lv])
-            coords[i, d] = c
             if c + 1 > level_extent[lv, d]:
                 level_extent[lv, d] = c + 1
     # sort key: level first, then the cell key of that level (x fastest)
@@ -254,7 +254,10 @@ def build_cells(position, smoothing_length, dim):
     for i in range(n):
         lv = level[i]
         e = level_extent[lv]
-        keys[i] = level_key_base[lv] + (coords[i, 2] * e[1] + coords[i, 1]) * e[0] + coords[i, 0]
+        cx = np.int64((position[i, 0] - lo[0]) / level_size[lv])
+        cy = np.int64((position[i, 1] - lo[1]) / level_size[lv]) if dim >= 2 else 0
+        cz = np.int64((position[i, 2] - lo[2]) / level_size[lv]) if dim >= 3 else 0
+        keys[i] = level_key_base[lv] + (cz * e[1] + cy) * e[0] + cx
     order = _sort_by_key(keys, level, n_levels, level_key_base)
     n_cells = 0
     for p in range(n):
@@ -663,15 +666,15 @@ class NeighbourList:
     (spatial re-sorting) invalidates the lists (:meth:`invalidate`).
     """
 
-    def __init__(self, n: int, capacity: int = 64, max_neighbours: int = DEFAULT_MAX_NEIGHBOURS,
+    def __init__(self, n: int, max_neighbours: int = DEFAULT_MAX_NEIGHBOURS,
                  skin: float = 0.0):   # a bare list has no skin; scenes get DEFAULT_NEIGHBOUR_SKIN
         if skin < 0.0:
             raise ValueError(f"neighbour skin must be >= 0, got {skin}")
-        # the row width of a first build (rows are then sized to their lists)
-        self.capacity = int(capacity)
         self.max_neighbours = int(max_neighbours)
         self.skin = float(skin)
-        self._uniform_rows(n)
+        # no entries before a first build (which lays the rows out for its lists)
+        self.neighbours, self.neighbour_start = counting_rows(n)
+        self.neighbour_count = np.zeros(n, dtype=np.int64)
         self.order = np.arange(n)
         self.builds = 0
         self.repairs = 0
@@ -682,13 +685,6 @@ class NeighbourList:
         self._reach_at_build = np.empty(0)
         self._violates = np.zeros(0, dtype=np.bool_)
         self._entries_at_build = 0
-
-    def _uniform_rows(self, n: int) -> None:
-        """Rows of :attr:`capacity` entries each, empty (before a first build)."""
-        self.neighbour_start = row_layout(np.full(n, self.capacity, dtype=np.int64))
-        # int32 indices: half the memory traffic of every neighbour loop (N < 2^31)
-        self.neighbours = np.empty(int(self.neighbour_start[n]), dtype=np.int32)
-        self.neighbour_count = np.zeros(n, dtype=np.int64)
 
     def row(self, i: int) -> np.ndarray:
         """Particle i's list (a view)."""
@@ -781,45 +777,59 @@ class NeighbourList:
 
     def _widen_rows(self, needed: np.ndarray, skip: np.ndarray) -> None:
         """Give every row room for ``needed`` entries with the headroom of a build (rows
-        already wider keep their width) and copy the lists, except those flagged ``skip``
-        (truncated lists, to be searched again)."""
-        self._move_to_rows(np.maximum(row_capacity(self.neighbour_start), sized_rows(needed)),
-                           skip)
+        already wider keep their width) and move the lists there, except those flagged
+        ``skip`` (truncated lists, to be searched again).
+
+        Rows only grow here, so every row's new start is at or after its old one: the
+        array is grown in place (``ndarray.resize``, a ``realloc`` that the C library
+        serves for large blocks by remapping pages, not copying them) and the rows are
+        moved from the last to the first (:func:`_move_rows_up`), so the lists are held
+        once, not twice. Where NumPy refuses the in-place resize (another reference to
+        the array exists) the lists are copied into a new array instead."""
+        capacity = np.maximum(row_capacity(self.neighbour_start), sized_rows(needed))
+        new_start = row_layout(capacity)
+        try:
+            self.neighbours.resize(int(new_start[-1]), refcheck=True)
+        except ValueError:
+            new = np.empty(int(new_start[-1]), dtype=np.int32)
+            _copy_rows(self.neighbours, self.neighbour_start, self.neighbour_count, new,
+                       new_start, skip)
+            self.neighbours = new
+        else:
+            _move_rows_up(self.neighbours, self.neighbour_start, self.neighbour_count,
+                          new_start, skip)
+        self.neighbour_start = new_start
         self.widenings += 1
 
-    def _move_to_rows(self, capacity: np.ndarray, skip: np.ndarray) -> None:
-        """Lay the rows out anew with ``capacity`` entries each and copy the lists into
-        them, except those flagged ``skip``."""
-        new_start = row_layout(capacity)
-        new = np.empty(int(new_start[-1]), dtype=np.int32)
-        _copy_rows(self.neighbours, self.neighbour_start, self.neighbour_count, new,
-                   new_start, skip)
-        self.neighbours, self.neighbour_start = new, new_start
-
     def build(self, position: np.ndarray, smoothing_length: np.ndarray, dim: int) -> None:
+        """Every list afresh, each in a row sized to it (:func:`sized_rows`).
+
+        Two passes over the cells: the first only counts each particle's candidates, the
+        second fills rows laid out for those counts. The old rows are released in between,
+        so a build holds one set of rows at a time. (Filling the old rows and copying the
+        lists into sized ones held both: at a first build, whose 64-entry rows truncated
+        nearly every list, the peak of a 1e6-particle start grew by ~350 bytes per
+        particle; benchmarks/memory/README.md, session 18.)"""
         n = position.shape[0]
-        if self.neighbour_count.shape[0] != n:
-            self._uniform_rows(n)
         self._dim = int(dim)
         cells = build_cells(position, smoothing_length, dim)
         self.order = cells[0]
         reach_factor = 0.5 * SUPPORT * (1.0 + self.skin)
         limit = self._hard_limit()
+        count = np.zeros(n, dtype=np.int64)
         _fill_neighbours(position, smoothing_length, dim, *cells, reach_factor,
-                         self.neighbours, self.neighbour_start, self.neighbour_count,
-                         EVERY_LIST)
-        count = self.neighbour_count
+                         *counting_rows(n), count, EVERY_LIST)
         if n and int(count.max()) > limit:
             worst = int(np.argmax(count))
             raise NeighbourOverflow(worst, int(count[worst]), limit)
-        # every row sized to its own list plus the repairs' headroom (grown or shrunk):
-        # the lists that fitted are copied, those that did not are searched again
-        truncated = count > row_capacity(self.neighbour_start)
-        self._move_to_rows(sized_rows(count), truncated)
-        if truncated.any():
-            _fill_neighbours(position, smoothing_length, dim, *cells, reach_factor,
-                             self.neighbours, self.neighbour_start, self.neighbour_count,
-                             truncated)
+        # every row sized to its own list plus the repairs' headroom (grown or shrunk)
+        self.neighbours = self.neighbour_start = None
+        self.neighbour_start = row_layout(sized_rows(count))
+        self.neighbours = np.empty(int(self.neighbour_start[n]), dtype=np.int32)
+        self.neighbour_count = count
+        _fill_neighbours(position, smoothing_length, dim, *cells, reach_factor,
+                         self.neighbours, self.neighbour_start, self.neighbour_count,
+                         EVERY_LIST)
         self.builds += 1
         if self.skin > 0.0:
             self._position_at_build = position.copy()
@@ -839,7 +849,6 @@ class NeighbourList:
                 "start": self.neighbour_start,
                 "record_position": self._position_at_build,
                 "record_reach": self._reach_at_build,
-                "capacity": np.array(self.capacity, dtype=np.int64),
                 "entries_at_build": np.array(self._entries_at_build, dtype=np.int64)}
 
     def restore_state(self, state: dict, dim: int) -> None:
@@ -849,7 +858,6 @@ class NeighbourList:
             self.invalidate()
             return
         count = np.array(state["count"], dtype=np.int64)
-        self.capacity = int(state["capacity"])
         if "start" in state:
             self.neighbour_start = np.array(state["start"], dtype=np.int64)
         else:
@@ -922,6 +930,32 @@ def _copy_rows(neighbours, neighbour_start, neighbour_count, new, new_start, ski
         b = new_start[i]
         for m in range(neighbour_count[i]):
             new[b + m] = neighbours[a + m]
+
+
+def counting_rows(n: int) -> tuple:
+    """(neighbours, neighbour_start) of rows with no entry but the spare slot: a
+    :func:`_fill_neighbours` pass into them writes every candidate to that slot and only
+    counts the neighbours (the first pass of :meth:`NeighbourList.build`)."""
+    return np.empty(n, dtype=np.int32), np.arange(n + 1, dtype=np.int64)
+
+
+@njit(cache=True)
+def _move_rows_up(neighbours, old_start, neighbour_count, new_start, skip):
+    """Move each list from its old row to its new one inside the same array, where every
+    new start is at or after the old one (rows that only grew): from the last row to the
+    first, and inside a row from its last entry down, so nothing is overwritten before it
+    has moved. Serial (each row's target may hold later rows' old entries, which must have
+    moved first). Rows flagged ``skip`` are not moved (an empty ``skip`` moves all)."""
+    move_all = skip.shape[0] == 0
+    for i in range(neighbour_count.shape[0] - 1, -1, -1):
+        if not move_all and skip[i]:
+            continue
+        a = old_start[i]
+        b = new_start[i]
+        if a == b:
+            continue
+        for m in range(neighbour_count[i] - 1, -1, -1):
+            neighbours[b + m] = neighbours[a + m]
 
 
 @njit(cache=True, parallel=True)

@@ -139,8 +139,7 @@ class Simulation:
         # sub-steps of individual time steps (sph.individual_steps)
         self._all_particles = np.arange(n, dtype=np.int64)
         self.active = self._all_particles
-        self.neighbours = NeighbourList(n, capacity=64, max_neighbours=max_neighbours,
-                                        skin=neighbour_skin)
+        self.neighbours = NeighbourList(n, max_neighbours=max_neighbours, skin=neighbour_skin)
         self.scheme.setup(self)
         for proc in self.processes:
             if hasattr(proc, "setup"):

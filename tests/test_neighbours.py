@@ -19,7 +19,7 @@ def _random_state(dim, n, seed):
 @pytest.mark.parametrize("dim", [1, 2, 3])
 def test_equals_brute_force(dim):
     pos, h = _random_state(dim, 1500, seed=dim)
-    nl = NeighbourList(pos.shape[0], capacity=8)   # small capacity exercises the regrowth
+    nl = NeighbourList(pos.shape[0])
     nl.build(pos, h, dim)
     counts = brute_force_neighbour_count(pos, h)
     assert np.array_equal(nl.neighbour_count, counts)
@@ -58,7 +58,7 @@ def test_each_cell_lookup_gives_the_brute_force_lists():
             assert (dense_offset < 0).all() and (row_offset >= 0).all()
         else:
             assert (dense_offset < 0).all() and (row_offset < 0).all()
-        nl = NeighbourList(n, capacity=8)
+        nl = NeighbourList(n)
         nl.build(pos, h, 3)
         assert np.array_equal(nl.neighbour_count, brute_force_neighbour_count(pos, h))
         assert nl.neighbour_count.sum() > n // 10        # there are pairs to find
@@ -122,29 +122,55 @@ def test_overflow_is_reported():
     pos = np.zeros((50, 3))
     pos[:, 0] = np.linspace(0, 1e-3, 50)
     h = np.full(50, 1.0)
-    nl = NeighbourList(50, capacity=4, max_neighbours=10)
+    nl = NeighbourList(50, max_neighbours=10)
     with pytest.raises(NeighbourOverflow, match="neighbour overflow: particle"):
         nl.build(pos, h, 3)
 
 
-def test_full_list_keeps_every_neighbour():
-    # every interior particle of a cubic lattice has the same count; with the capacity set to
-    # exactly that count the list is full, and the candidates tested after it must not
-    # overwrite a neighbour (they go to a spare slot)
+def test_full_rows_keep_every_neighbour_and_counting_rows_count_them():
+    # every interior particle of a cubic lattice has the same count. Rows of exactly each
+    # particle's count are full, and the candidates tested after the last neighbour must
+    # not overwrite one (they go to the spare slot); rows with no entry at all (the
+    # counting pass of a build) still count every neighbour.
+    from sph.neighbours import (EVERY_LIST, _fill_neighbours, build_cells, counting_rows,
+                                row_layout)
     g = np.arange(9) * 1.0
     x, y, z = np.meshgrid(g, g, g, indexing="ij")
     pos = np.stack([x.ravel(), y.ravel(), z.ravel()], axis=1)
     h = np.full(pos.shape[0], 1.2)
+    n = pos.shape[0]
     counts = brute_force_neighbour_count(pos, h)
-    nl = NeighbourList(pos.shape[0], capacity=int(counts.max()))
-    nl.build(pos, h, 3)
-    assert nl.capacity == counts.max()          # no regrowth was needed
-    assert np.array_equal(nl.neighbour_count, counts)
-    for i in range(pos.shape[0]):
-        found = sorted(nl.row(i).tolist())
+    cells = build_cells(pos, h, 3)
+    counted = np.zeros(n, dtype=np.int64)
+    _fill_neighbours(pos, h, 3, *cells, 0.5 * SUPPORT, *counting_rows(n), counted, EVERY_LIST)
+    assert np.array_equal(counted, counts)
+    start = row_layout(counts)
+    lists = np.full(int(start[-1]), -1, dtype=np.int32)
+    filled = np.zeros(n, dtype=np.int64)
+    _fill_neighbours(pos, h, 3, *cells, 0.5 * SUPPORT, lists, start, filled, EVERY_LIST)
+    assert np.array_equal(filled, counts)
+    for i in range(n):
+        found = sorted(lists[start[i]:start[i] + counts[i]].tolist())
         d = np.linalg.norm(pos - pos[i], axis=1)
-        expected = np.nonzero((d < 0.5 * SUPPORT * (h + h[i])) & (np.arange(len(h)) != i))[0]
+        expected = np.nonzero((d < 0.5 * SUPPORT * (h + h[i])) & (np.arange(n) != i))[0]
         assert found == expected.tolist()
+
+
+def test_a_build_holds_one_set_of_rows():
+    # the build counts first and lays the rows out for the counts, so the lists it leaves
+    # are exactly sized (ROW_HEADROOM x count + ROW_SLACK) whatever was there before, and a
+    # second build with the same input finds the same lists in the same order
+    from sph.neighbours import ROW_HEADROOM, ROW_SLACK, row_capacity
+    pos, h = _random_state(3, 1200, seed=7)
+    nl = NeighbourList(pos.shape[0])
+    nl.build(pos, h, 3)
+    first = [nl.row(i).copy() for i in range(pos.shape[0])]
+    assert np.array_equal(row_capacity(nl.neighbour_start),
+                          (ROW_HEADROOM * nl.neighbour_count).astype(np.int64) + ROW_SLACK)
+    nl.build(pos, 0.5 * h, 3)         # smaller lists: the rows shrink
+    assert row_capacity(nl.neighbour_start).sum() < sum(len(r) for r in first) * ROW_HEADROOM
+    nl.build(pos, h, 3)
+    assert all(np.array_equal(nl.row(i), first[i]) for i in range(pos.shape[0]))
 
 
 def test_skin_list_is_reused_and_stays_a_superset():
@@ -311,6 +337,39 @@ def test_repair_that_would_overflow_a_row_widens_it_instead_of_rebuilding():
     assert _insert_incoming(start, source, lists, rows, count) == 1
     assert lists[:4].tolist() == [5, 6, 7, -1] and count[0] == 3
     assert lists[4:6].tolist() == [0, 9] and count[1] == 2
+
+
+def test_widening_moves_the_rows_in_place_or_copies_them_to_the_same_lists():
+    # rows only grow when widened, so the lists are moved up inside the grown array (from
+    # the last row to the first); where another reference to the array forbids the
+    # in-place resize, they are copied into a new one: both give the same lists
+    from sph.neighbours import _move_rows_up, row_capacity, row_layout
+    lists = np.array([1, 2, -1, 3, -1, -1, 4, 5, 6, -1, 0, 0], dtype=np.int32)
+    old_start = np.array([0, 3, 6, 10])     # rows of 2, 2 and 3 entries (+ spare slots)
+    count = np.array([2, 1, 3])
+    new_start = row_layout(np.array([2, 4, 5]))
+    grown = lists.copy()
+    grown.resize(int(new_start[-1]), refcheck=True)
+    _move_rows_up(grown, old_start, count, new_start, np.zeros(0, dtype=np.bool_))
+    assert [grown[new_start[i]:new_start[i] + count[i]].tolist() for i in range(3)] == \
+        [[1, 2], [3], [4, 5, 6]]
+    pos, h = _random_state(3, 600, seed=9)
+    rows = {}
+    for hold_a_reference in (False, True):
+        nl = NeighbourList(pos.shape[0], skin=0.1)
+        nl.update(pos, h, 3)
+        held = nl.neighbours if hold_a_reference else None    # forces the copy
+        same_object = id(nl.neighbours)
+        before = [nl.row(i).copy() for i in range(pos.shape[0])]
+        nl._widen_rows(nl.neighbour_count + 7, np.zeros(0, dtype=np.bool_))
+        if hold_a_reference:
+            assert nl.neighbours is not held            # copied into a new array
+        else:
+            assert id(nl.neighbours) == same_object     # resized in place
+        assert (row_capacity(nl.neighbour_start) >= nl.neighbour_count + 7).all()
+        rows[hold_a_reference] = [nl.row(i).copy() for i in range(pos.shape[0])]
+        assert all(np.array_equal(a, b) for a, b in zip(before, rows[hold_a_reference]))
+    assert all(np.array_equal(a, b) for a, b in zip(rows[False], rows[True]))
 
 
 def test_rows_follow_their_lists_so_one_crowded_particle_costs_only_its_own_row():
