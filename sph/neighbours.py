@@ -778,58 +778,73 @@ class NeighbourList:
     def _widen_rows(self, needed: np.ndarray, skip: np.ndarray) -> None:
         """Give every row room for ``needed`` entries with the headroom of a build (rows
         already wider keep their width) and move the lists there, except those flagged
-        ``skip`` (truncated lists, to be searched again).
-
-        Rows only grow here, so every row's new start is at or after its old one: the
-        array is grown in place (``ndarray.resize``, a ``realloc`` that the C library
-        serves for large blocks by remapping pages, not copying them) and the rows are
-        moved from the last to the first (:func:`_move_rows_up`), so the lists are held
-        once, not twice. Where NumPy refuses the in-place resize (another reference to
-        the array exists) the lists are copied into a new array instead."""
+        ``skip`` (truncated lists, to be searched again)."""
         capacity = np.maximum(row_capacity(self.neighbour_start), sized_rows(needed))
-        new_start = row_layout(capacity)
-        try:
-            self.neighbours.resize(int(new_start[-1]), refcheck=True)
-        except ValueError:
-            new = np.empty(int(new_start[-1]), dtype=np.int32)
-            _copy_rows(self.neighbours, self.neighbour_start, self.neighbour_count, new,
-                       new_start, skip)
-            self.neighbours = new
-        else:
-            _move_rows_up(self.neighbours, self.neighbour_start, self.neighbour_count,
-                          new_start, skip)
-        self.neighbour_start = new_start
+        self._lay_out_rows(row_layout(capacity), skip)
         self.widenings += 1
 
-    def build(self, position: np.ndarray, smoothing_length: np.ndarray, dim: int) -> None:
-        """Every list afresh, each in a row sized to it (:func:`sized_rows`).
+    def _lay_out_rows(self, new_start: np.ndarray, skip: np.ndarray) -> None:
+        """Move the lists into rows starting at ``new_start``, inside the same array,
+        except those flagged ``skip`` (their rows are left to be filled).
 
-        Two passes over the cells: the first only counts each particle's candidates, the
-        second fills rows laid out for those counts. The old rows are released in between,
-        so a build holds one set of rows at a time. (Filling the old rows and copying the
-        lists into sized ones held both: at a first build, whose 64-entry rows truncated
-        nearly every list, the peak of a 1e6-particle start grew by ~350 bytes per
-        particle; benchmarks/memory/README.md, session 18.)"""
+        The array is grown or shrunk in place (``ndarray.resize``: ``realloc``, which the
+        C library serves for large blocks by remapping pages, not by copying them) and
+        the rows are moved by :func:`_move_rows`, so the lists are held once, not twice.
+        Where NumPy refuses the in-place resize (another reference to the array exists)
+        the lists are copied into a new array instead."""
+        size = int(new_start[-1])
+        if size > self.neighbours.shape[0]:
+            try:
+                self.neighbours.resize(size, refcheck=True)
+            except ValueError:
+                new = np.empty(size, dtype=np.int32)
+                _copy_rows(self.neighbours, self.neighbour_start, self.neighbour_count, new,
+                           new_start, skip)
+                self.neighbours, self.neighbour_start = new, new_start
+                return
+        _move_rows(self.neighbours, self.neighbour_start, self.neighbour_count, new_start,
+                   skip)
+        self.neighbour_start = new_start
+        if size < self.neighbours.shape[0]:
+            try:
+                self.neighbours.resize(size, refcheck=True)
+            except ValueError:
+                pass        # the unused tail stays allocated until the next layout
+
+    def build(self, position: np.ndarray, smoothing_length: np.ndarray, dim: int) -> None:
+        """Every list afresh, each then given a row sized to it (:func:`sized_rows`).
+
+        The lists are filled into the rows in place (a list longer than its row is only
+        counted there), the rows are laid out anew for the counts inside the same array
+        (:meth:`_lay_out_rows`), and the lists that did not fit are searched again in their
+        new rows. So a build holds one set of rows at a time; copying the lists into a new
+        array held two (at 1e6 particles ~350 bytes per particle more at the first step,
+        benchmarks/memory/README.md, session 18). The first build starts from rows of no
+        entries, so it counts every list first and then fills them."""
         n = position.shape[0]
+        if self.neighbour_count.shape[0] != n:
+            self.neighbours, self.neighbour_start = counting_rows(n)
+            self.neighbour_count = np.zeros(n, dtype=np.int64)
         self._dim = int(dim)
         cells = build_cells(position, smoothing_length, dim)
         self.order = cells[0]
         reach_factor = 0.5 * SUPPORT * (1.0 + self.skin)
         limit = self._hard_limit()
-        count = np.zeros(n, dtype=np.int64)
-        _fill_neighbours(position, smoothing_length, dim, *cells, reach_factor,
-                         *counting_rows(n), count, EVERY_LIST)
-        if n and int(count.max()) > limit:
-            worst = int(np.argmax(count))
-            raise NeighbourOverflow(worst, int(count[worst]), limit)
-        # every row sized to its own list plus the repairs' headroom (grown or shrunk)
-        self.neighbours = self.neighbour_start = None
-        self.neighbour_start = row_layout(sized_rows(count))
-        self.neighbours = np.empty(int(self.neighbour_start[n]), dtype=np.int32)
-        self.neighbour_count = count
         _fill_neighbours(position, smoothing_length, dim, *cells, reach_factor,
                          self.neighbours, self.neighbour_start, self.neighbour_count,
                          EVERY_LIST)
+        count = self.neighbour_count
+        if n and int(count.max()) > limit:
+            worst = int(np.argmax(count))
+            raise NeighbourOverflow(worst, int(count[worst]), limit)
+        # every row sized to its own list plus the repairs' headroom (grown or shrunk):
+        # the lists that fitted are moved, those that did not are searched again
+        truncated = count > row_capacity(self.neighbour_start)
+        self._lay_out_rows(row_layout(sized_rows(count)), truncated)
+        if truncated.any():
+            _fill_neighbours(position, smoothing_length, dim, *cells, reach_factor,
+                             self.neighbours, self.neighbour_start, self.neighbour_count,
+                             truncated)
         self.builds += 1
         if self.skin > 0.0:
             self._position_at_build = position.copy()
@@ -940,22 +955,30 @@ def counting_rows(n: int) -> tuple:
 
 
 @njit(cache=True)
-def _move_rows_up(neighbours, old_start, neighbour_count, new_start, skip):
-    """Move each list from its old row to its new one inside the same array, where every
-    new start is at or after the old one (rows that only grew): from the last row to the
-    first, and inside a row from its last entry down, so nothing is overwritten before it
-    has moved. Serial (each row's target may hold later rows' old entries, which must have
-    moved first). Rows flagged ``skip`` are not moved (an empty ``skip`` moves all)."""
+def _move_rows(neighbours, old_start, neighbour_count, new_start, skip):
+    """Move each list from its old row to its new one inside the same array (long enough
+    for both layouts), except the rows flagged ``skip`` (an empty ``skip`` moves all).
+
+    Rows moving down are moved first, from the first to the last, then the rows moving
+    up, from the last to the first (inside a row in the same direction as the move). No
+    list is overwritten before it has moved: a row's new place ends before the old place
+    of every later row when it moves down, and begins after the old place of every
+    earlier row when it moves up, and both layouts are disjoint sequences of rows, each
+    at least as long as its list. Serial: the order is what makes it safe."""
+    n = neighbour_count.shape[0]
     move_all = skip.shape[0] == 0
-    for i in range(neighbour_count.shape[0] - 1, -1, -1):
-        if not move_all and skip[i]:
-            continue
-        a = old_start[i]
-        b = new_start[i]
-        if a == b:
-            continue
-        for m in range(neighbour_count[i] - 1, -1, -1):
-            neighbours[b + m] = neighbours[a + m]
+    for i in range(n):
+        if (move_all or not skip[i]) and new_start[i] < old_start[i]:
+            a = old_start[i]
+            b = new_start[i]
+            for m in range(neighbour_count[i]):
+                neighbours[b + m] = neighbours[a + m]
+    for i in range(n - 1, -1, -1):
+        if (move_all or not skip[i]) and new_start[i] > old_start[i]:
+            a = old_start[i]
+            b = new_start[i]
+            for m in range(neighbour_count[i] - 1, -1, -1):
+                neighbours[b + m] = neighbours[a + m]
 
 
 @njit(cache=True, parallel=True)

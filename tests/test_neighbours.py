@@ -339,20 +339,27 @@ def test_repair_that_would_overflow_a_row_widens_it_instead_of_rebuilding():
     assert lists[4:6].tolist() == [0, 9] and count[1] == 2
 
 
-def test_widening_moves_the_rows_in_place_or_copies_them_to_the_same_lists():
-    # rows only grow when widened, so the lists are moved up inside the grown array (from
-    # the last row to the first); where another reference to the array forbids the
-    # in-place resize, they are copied into a new one: both give the same lists
-    from sph.neighbours import _move_rows_up, row_capacity, row_layout
-    lists = np.array([1, 2, -1, 3, -1, -1, 4, 5, 6, -1, 0, 0], dtype=np.int32)
-    old_start = np.array([0, 3, 6, 10])     # rows of 2, 2 and 3 entries (+ spare slots)
-    count = np.array([2, 1, 3])
-    new_start = row_layout(np.array([2, 4, 5]))
-    grown = lists.copy()
-    grown.resize(int(new_start[-1]), refcheck=True)
-    _move_rows_up(grown, old_start, count, new_start, np.zeros(0, dtype=np.bool_))
-    assert [grown[new_start[i]:new_start[i] + count[i]].tolist() for i in range(3)] == \
-        [[1, 2], [3], [4, 5, 6]]
+def test_rows_are_laid_out_anew_in_place_or_copied_to_the_same_lists():
+    # a build's new rows are shorter for some lists and longer for others; the lists are
+    # moved inside one array (down-movers first to last, then up-movers last to first).
+    # Where another reference to the array forbids the in-place resize, a widening copies
+    # them into a new array instead: both give the same lists
+    from sph.neighbours import _move_rows, row_capacity, row_layout
+    rng = np.random.default_rng(3)
+    for trial in range(200):
+        n = int(rng.integers(1, 12))
+        count = rng.integers(0, 6, n)
+        old_start = row_layout(count + rng.integers(0, 4, n))
+        new_start = row_layout(count + rng.integers(0, 4, n))
+        skip = rng.random(n) < 0.2
+        lists = np.full(max(old_start[-1], new_start[-1]), -1, dtype=np.int32)
+        for i in range(n):
+            lists[old_start[i]:old_start[i] + count[i]] = 100 * i + np.arange(count[i])
+        _move_rows(lists, old_start, count, new_start, skip)
+        for i in range(n):
+            if not skip[i]:
+                assert lists[new_start[i]:new_start[i] + count[i]].tolist() == \
+                    (100 * i + np.arange(count[i])).tolist(), (trial, i)
     pos, h = _random_state(3, 600, seed=9)
     rows = {}
     for hold_a_reference in (False, True):
