@@ -39,8 +39,33 @@ def save_checkpoint(sim, path: str, extra: dict) -> None:
             "pair_interactions": sim.pair_interactions, "code_version": __version__, **extra}
     data["meta"] = np.array(json.dumps(meta))
     tmp = path + ".tmp.npz"
-    np.savez(tmp, **data)
+    _write_npz(tmp, data)
     os.replace(tmp, path)
+
+
+def _write_npz(path: str, data: dict) -> None:
+    """``np.savez`` (an uncompressed zip of ``.npy`` members, read by ``np.load``) without
+    its copies: a contiguous array is written from its own buffer (``np.savez`` copies it
+    through 16 MiB chunks), and a value with a ``blocks()`` method
+    (:class:`sph.neighbours.PackedLists`) block by block under its ``shape`` and
+    ``dtype``, never whole in memory."""
+    fmt = np.lib.format
+    with zipfile.ZipFile(path, "w", zipfile.ZIP_STORED, allowZip64=True) as archive:
+        for key, value in data.items():
+            with archive.open(key + ".npy", "w", force_zip64=True) as member:
+                if hasattr(value, "blocks"):
+                    fmt.write_array_header_2_0(member, {
+                        "descr": fmt.dtype_to_descr(np.dtype(value.dtype)),
+                        "fortran_order": False, "shape": tuple(value.shape)})
+                    for block in value.blocks():
+                        member.write(block)
+                    continue
+                array = np.asanyarray(value)
+                if array.ndim and array.flags.c_contiguous and not array.dtype.hasobject:
+                    fmt.write_array_header_2_0(member, fmt.header_data_from_array_1_0(array))
+                    member.write(array)
+                else:
+                    fmt.write_array(member, array, allow_pickle=False)
 
 
 def _stateful(sim) -> list:
@@ -104,7 +129,8 @@ def _restore(sim, f):
             sim.particles.fields[key[9:]] = value
         elif key.startswith("array/"):
             sim.arrays[key[6:]] = f[key].copy()
-    sim.neighbours.restore_state({k[11:]: f[k].copy() for k in f.files
+    # each read of an npz member is a fresh array: no copies needed
+    sim.neighbours.restore_state({k[11:]: f[k] for k in f.files
                                   if k.startswith("neighbours/")}, sim.dim)
     sim.neighbours.order = f["neighbour_order"].copy()
     for proc in _stateful(sim):

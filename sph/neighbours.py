@@ -855,10 +855,13 @@ class NeighbourList:
     def checkpoint_state(self) -> dict:
         """What a restart needs to go on with exactly the lists in use: the lists themselves
         (packed, ``count`` entries each) and every particle's record, so a resumed run sums
-        the same neighbours in the same order as the uninterrupted one, bit for bit."""
+        the same neighbours in the same order as the uninterrupted one, bit for bit.
+        The packed lists are a :class:`PackedLists`, which the checkpoint writes a block of
+        rows at a time (a packed copy of all of them would be ~300 bytes per particle more
+        at every checkpoint)."""
         if not (self._valid and self.skin > 0.0):
             return {}
-        return {"lists": _pack_lists(self.neighbours, self.neighbour_start,
+        return {"lists": PackedLists(self.neighbours, self.neighbour_start,
                                      self.neighbour_count),
                 "count": self.neighbour_count,
                 "start": self.neighbour_start,
@@ -881,13 +884,37 @@ class NeighbourList:
             self.neighbour_start = row_layout(sized_rows(count))
         self.neighbours = np.empty(int(self.neighbour_start[-1]), dtype=np.int32)
         self.neighbour_count = count
-        _unpack_lists(state["lists"], count, self.neighbours, self.neighbour_start)
+        _unpack_lists(np.asarray(state["lists"]), count, self.neighbours, self.neighbour_start)
         # copies: repairs update the records in place
         self._position_at_build = np.array(state["record_position"], dtype=np.float64)
         self._reach_at_build = np.array(state["record_reach"], dtype=np.float64)
         self._entries_at_build = int(state["entries_at_build"])
         self._dim = int(dim)
         self._valid = True
+
+
+class PackedLists:
+    """The lists one after another (``neighbour_count[i]`` entries for particle i) without
+    a copy of all of them: :meth:`blocks` packs a block of rows at a time, for a writer
+    that streams them (:func:`sph.checkpoint.save_checkpoint`); ``np.asarray`` packs all."""
+
+    #: rows packed per block: ~2.4 MB of entries at ~75 per row (a writer holds two)
+    ROWS_PER_BLOCK = 1 << 13
+
+    def __init__(self, neighbours, neighbour_start, neighbour_count):
+        self._lists = (neighbours, neighbour_start, neighbour_count)
+        self.shape = (int(neighbour_count.sum()),)
+        self.dtype = neighbours.dtype
+
+    def blocks(self):
+        neighbours, start, count = self._lists
+        for a in range(0, count.shape[0], self.ROWS_PER_BLOCK):
+            b = min(a + self.ROWS_PER_BLOCK, count.shape[0])
+            yield _pack_lists(neighbours, start[a:b], count[a:b])
+
+    def __array__(self, dtype=None, copy=None):
+        packed = _pack_lists(*self._lists)
+        return packed if dtype is None else packed.astype(dtype)
 
 
 @njit(cache=True)

@@ -47,18 +47,18 @@ BASELINE_BYTES = 633_716_736
 #: bytes per particle b by (strength, porosity, damage), measured with self-gravity at
 #: 101,968 particles: benchmarks/memory/results_run_<target type>.json, "bytes_per_particle"
 BYTES_PER_PARTICLE = {
-    (False, False, False): 1370,      # hydro
-    (True, False, False): 1914,       # friction
-    (True, True, False): 2022,        # friction_crushing
-    (True, False, True): 2313,        # basalt_intact
-    (True, True, True): 2390,         # friction_crushing_cohesion
+    (False, False, False): 1297,      # hydro
+    (True, False, False): 1795,       # friction
+    (True, True, False): 1861,        # friction_crushing
+    (True, False, True): 2229,        # basalt_intact
+    (True, True, True): 2301,         # friction_crushing_cohesion
 }
 
 #: individual time steps (levels, per-particle step state, the active lists): b x this, the
-#: hydro run with time.individual_steps measured against the global-step one (1457 / 1370 B:
+#: hydro run with time.individual_steps measured against the global-step one (1338 / 1297 B:
 #: benchmarks/memory/results_run_hydro_individual.json and results_run_hydro.json), applied
 #: to every physics (only the hydro pair was measured)
-INDIVIDUAL_STEPS_FACTOR = 1457 / 1370
+INDIVIDUAL_STEPS_FACTOR = 1338 / 1297
 
 #: environment variable that replaces MemAvailable as the limit ("none": no check)
 LIMIT_VARIABLE = "SPH_MEMORY_LIMIT"

@@ -453,7 +453,12 @@ def test_skin_repairs_restore_exactly_from_a_checkpoint():
         nl.update(pos, h, 3)
     assert nl.repairs == 4 and nl.builds == 1
     state = nl.checkpoint_state()
-    assert state["lists"].size == nl.neighbour_count.sum()   # packed: no empty slots
+    packed = np.asarray(state["lists"])
+    assert packed.size == nl.neighbour_count.sum()   # packed: no empty slots
+    # a checkpoint streams the packed lists a block of rows at a time: the same entries
+    state["lists"].ROWS_PER_BLOCK = 37
+    blocks = list(state["lists"].blocks())
+    assert len(blocks) > 1 and np.array_equal(np.concatenate(blocks), packed)
     again = NeighbourList(pos.shape[0], skin=0.15)
     again.restore_state(state, 3)
     assert again.builds == 0 and again.update(pos, h, 3) is False
