@@ -672,9 +672,7 @@ class NeighbourList:
             raise ValueError(f"neighbour skin must be >= 0, got {skin}")
         self.max_neighbours = int(max_neighbours)
         self.skin = float(skin)
-        # no entries before a first build (which lays the rows out for its lists)
-        self.neighbours, self.neighbour_start = counting_rows(n)
-        self.neighbour_count = np.zeros(n, dtype=np.int64)
+        self._empty_rows(n)
         self.order = np.arange(n)
         self.builds = 0
         self.repairs = 0
@@ -685,6 +683,12 @@ class NeighbourList:
         self._reach_at_build = np.empty(0)
         self._violates = np.zeros(0, dtype=np.bool_)
         self._entries_at_build = 0
+
+    def _empty_rows(self, n: int) -> None:
+        """Rows with no entries for n particles (before a first build, which lays the rows
+        out for its lists)."""
+        self.neighbours, self.neighbour_start = counting_rows(n)
+        self.neighbour_count = np.zeros(n, dtype=np.int64)
 
     def row(self, i: int) -> np.ndarray:
         """Particle i's list (a view)."""
@@ -823,8 +827,7 @@ class NeighbourList:
         entries, so it counts every list first and then fills them."""
         n = position.shape[0]
         if self.neighbour_count.shape[0] != n:
-            self.neighbours, self.neighbour_start = counting_rows(n)
-            self.neighbour_count = np.zeros(n, dtype=np.int64)
+            self._empty_rows(n)
         self._dim = int(dim)
         cells = build_cells(position, smoothing_length, dim)
         self.order = cells[0]

@@ -16,10 +16,10 @@ particles; ``M_0`` is the peak of a first run at 2000 particles that compiles ev
 (634 MB; one that loads them from the Numba cache needs 280 MB, so small runs are
 over-estimated by up to ~350 MB). ``benchmarks/memory/bench_memory.py --full-run``; the
 numbers, the machine and a check of the linearity at 3e5 particles (made with the numbers of
-2026-12-18: 700 MB measured, 697 MB estimated from the 1e5 slope) are in ``benchmarks/memory/README.md``. The measured scenes are
-3D with self-gravity; a 1D or 2D scene has far fewer neighbours per particle (the lists are
-about half of ``b``) and a scene without gravity no tree, so for them the estimate is an
-upper bound.
+2026-12-18: 700 MB measured, 697 MB estimated from the 1e5 slope) are in
+``benchmarks/memory/README.md``. The measured scenes are 3D with self-gravity; a 1D or 2D
+scene has far fewer neighbours per particle (the lists are about half of ``b``) and a scene
+without gravity no tree, so for them the estimate is an upper bound.
 
 A run whose estimate exceeds the memory available is refused before anything is written
 (:class:`ResourceError`, exit 2), naming the key that sets the particle count. The limit

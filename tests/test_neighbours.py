@@ -156,10 +156,11 @@ def test_full_rows_keep_every_neighbour_and_counting_rows_count_them():
         assert found == expected.tolist()
 
 
-def test_a_build_holds_one_set_of_rows():
-    # the build counts first and lays the rows out for the counts, so the lists it leaves
-    # are exactly sized (ROW_HEADROOM x count + ROW_SLACK) whatever was there before, and a
-    # second build with the same input finds the same lists in the same order
+def test_a_build_sizes_every_row_to_its_list_and_finds_the_same_lists_again():
+    # the build lays the rows out for its counts inside the array it has, so the rows it
+    # leaves are sized ROW_HEADROOM x count + ROW_SLACK whatever was there before (they
+    # shrink for shorter lists), and a build with the same input as an earlier one finds
+    # the same lists in the same order
     from sph.neighbours import ROW_HEADROOM, ROW_SLACK, row_capacity
     pos, h = _random_state(3, 1200, seed=7)
     nl = NeighbourList(pos.shape[0])
